@@ -1,0 +1,56 @@
+# leeway's tests: one Catch2 executable per layer (tests/<layer>/*.cpp), the self-test runner
+# that also runs on the Cortex-M4F, and the package consumer test.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# Catch2 main, the no-allocation guard and the throwing eigen_assert, built once.
+add_library(leeway_test_support STATIC support/catch_main.cpp support/no_alloc.cpp)
+target_include_directories(leeway_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(leeway_test_support PUBLIC leeway::dev Catch2::Catch2)
+# Catch2's own main (std::regex inlined from libstdc++) trips GCC 12's -Wmaybe-uninitialized
+# false positive under the sanitizers; that translation unit holds no leeway code.
+set_source_files_properties(support/catch_main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# Every translation unit of a test executable sees the same Eigen configuration.
+target_compile_options(leeway_test_support PUBLIC
+  "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_test_config.hpp")
+
+# Long statistical runs: LEEWAY_LONG_TESTS=1 in the environment selects the long mode of the
+# tests that have one (CI runs the short mode).
+set(leeway_layers core optim filter wind guidance control autopilot sim loop)
+foreach(layer IN LISTS leeway_layers)
+  file(GLOB layer_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp")
+  if(layer_sources)
+    set(target leeway_test_${layer})
+    add_executable(${target} ${layer_sources})
+    target_link_libraries(${target} PRIVATE leeway_test_support)
+    if(TARGET leeway_loop AND layer STREQUAL "loop")
+      target_link_libraries(${target} PRIVATE leeway_loop)
+    endif()
+    catch_discover_tests(${target}
+      TEST_PREFIX "${layer}:"
+      PROPERTIES LABELS "${layer}"
+      DISCOVERY_MODE PRE_TEST)
+  endif()
+endforeach()
+
+# The self-test checks, run on the host (the mcu preset runs the same sources in QEMU).
+file(GLOB selftest_checks CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/selftest/checks_*.cpp")
+add_executable(leeway_selftest_host selftest/host_main.cpp selftest/selftest.cpp ${selftest_checks})
+target_link_libraries(leeway_selftest_host PRIVATE leeway::dev)
+add_test(NAME "selftest: host" COMMAND leeway_selftest_host)
+set_tests_properties("selftest: host" PROPERTIES
+  LABELS selftest
+  PASS_REGULAR_EXPRESSION " passed, 0 failed"
+  FAIL_REGULAR_EXPRESSION "FAIL ")
+
+# Install into a prefix in the build tree, then build consumers: installed package,
+# add_subdirectory and FetchContent (and pkg-config when it is there).
+add_test(NAME "package: consumers"
+  COMMAND ${CMAKE_COMMAND}
+    -DLEEWAY_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DLEEWAY_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
+set_tests_properties("package: consumers" PROPERTIES LABELS package TIMEOUT 600)

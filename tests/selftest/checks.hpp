@@ -1,0 +1,16 @@
+// The self-test checks of every layer, in float: known answers that must hold on the host and
+// on the Cortex-M4F alike. Each layer adds one checks_<layer>.cpp and one line below.
+#pragma once
+
+#include "selftest.hpp"
+
+namespace leeway::selftest {
+
+void checks_core(Runner& r);
+
+/// Runs every layer's checks in order.
+inline void run_all(Runner& r) {
+  checks_core(r);
+}
+
+}  // namespace leeway::selftest
