@@ -9,9 +9,17 @@ project(leeway
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# A cross build for the Cortex-M4F (cmake/toolchains/arm-none-eabi-cortex-m4f.cmake) builds
+# the bare-metal programs of examples/mcu instead of the host tests, examples and benchmarks.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic" AND CMAKE_SYSTEM_PROCESSOR MATCHES "cortex-m")
+  set(LEEWAY_MCU ON)
+else()
+  set(LEEWAY_MCU OFF)
+endif()
+
 # Tests, examples and benchmarks are built by default only when leeway is the top-level
 # project: a consumer using add_subdirectory or FetchContent pays for nothing but the headers.
-if(PROJECT_IS_TOP_LEVEL)
+if(PROJECT_IS_TOP_LEVEL AND NOT LEEWAY_MCU)
   set(leeway_default_extras ON)
 else()
   set(leeway_default_extras OFF)
@@ -52,8 +60,13 @@ if(LEEWAY_INSTALL)
 endif()
 
 # Everything below is for leeway's own development.
-if(LEEWAY_BUILD_TESTS OR LEEWAY_BUILD_EXAMPLES OR LEEWAY_BUILD_BENCH)
+if(LEEWAY_BUILD_TESTS OR LEEWAY_BUILD_EXAMPLES OR LEEWAY_BUILD_BENCH OR (LEEWAY_MCU AND PROJECT_IS_TOP_LEVEL))
   include(cmake/LeewayDevelopment.cmake)
+endif()
+if(LEEWAY_MCU AND PROJECT_IS_TOP_LEVEL)
+  enable_language(C ASM)
+  enable_testing()
+  add_subdirectory(examples/mcu)
 endif()
 if(LEEWAY_BUILD_EXAMPLES)
   add_subdirectory(examples)

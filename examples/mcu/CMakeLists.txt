@@ -1,0 +1,92 @@
+# Bare-metal leeway programs for a Cortex-M4F on QEMU's mps2-an386, built with
+# cmake/toolchains/arm-none-eabi-cortex-m4f.cmake (the `mcu` preset):
+#   leeway_selftest.elf   the self-tests of every layer (tests/selftest), in float
+#   leeway_firmware.elf   a 10 Hz loop on synthetic sensor data through the library's blocks
+# Each ELF is checked after linking: no heap, no exception machinery, no double-precision
+# helper. ctest runs both in QEMU; the mcu_report target prints the size and stack table.
+set(selftest_dir "${PROJECT_SOURCE_DIR}/tests/selftest")
+
+# Eigen without heap, vectorization or static over-alignment, the same in every translation unit.
+add_library(leeway_mcu_config INTERFACE)
+target_compile_definitions(leeway_mcu_config INTERFACE
+  EIGEN_NO_MALLOC EIGEN_DONT_VECTORIZE EIGEN_MAX_STATIC_ALIGN_BYTES=0 EIGEN_NO_DEBUG)
+target_compile_options(leeway_mcu_config INTERFACE -fstack-usage)
+target_link_libraries(leeway_mcu_config INTERFACE leeway::dev)
+
+add_library(leeway_mcu_board STATIC startup.cpp board.cpp ${selftest_dir}/selftest.cpp)
+target_include_directories(leeway_mcu_board PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${selftest_dir})
+target_link_libraries(leeway_mcu_board PUBLIC leeway_mcu_config)
+
+# Link guard: any reference to these resolves to an undefined __wrap_ symbol and fails the link.
+set(leeway_mcu_guarded
+  malloc free calloc realloc _malloc_r _free_r _calloc_r _realloc_r _sbrk _sbrk_r
+  _Znwj _Znaj _ZdlPv _ZdaPv _ZdlPvj _ZdaPvj _ZnwjRKSt9nothrow_t _ZnajRKSt9nothrow_t
+  __cxa_allocate_exception __cxa_throw)
+set(leeway_mcu_wrap "")
+foreach(sym IN LISTS leeway_mcu_guarded)
+  string(APPEND leeway_mcu_wrap ",--wrap=${sym}")
+endforeach()
+
+function(leeway_mcu_executable name)
+  add_executable(${name} ${ARGN})
+  set_target_properties(${name} PROPERTIES SUFFIX ".elf")
+  target_link_libraries(${name} PRIVATE leeway_mcu_board)
+  target_link_options(${name} PRIVATE
+    "-T${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld"
+    "-Wl,-Map=$<TARGET_FILE_DIR:${name}>/${name}.map"
+    "-Wl${leeway_mcu_wrap}")
+  set_target_properties(${name} PROPERTIES LINK_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld")
+  add_custom_command(TARGET ${name} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:${name}> -DNM=${CMAKE_NM}
+            -P ${PROJECT_SOURCE_DIR}/cmake/LeewayMcuGuard.cmake
+    VERBATIM)
+endfunction()
+
+file(GLOB selftest_checks CONFIGURE_DEPENDS "${selftest_dir}/checks_*.cpp")
+leeway_mcu_executable(leeway_selftest selftest_main.cpp ${selftest_checks})
+leeway_mcu_executable(leeway_firmware firmware.cpp)
+
+find_program(LEEWAY_QEMU qemu-system-arm)
+find_program(LEEWAY_TIMEOUT timeout)
+if(NOT LEEWAY_QEMU OR NOT LEEWAY_TIMEOUT)
+  message(FATAL_ERROR "the mcu build runs its programs in qemu-system-arm under timeout: install qemu-system-arm")
+endif()
+foreach(prog leeway_selftest leeway_firmware)
+  add_test(NAME "mcu: ${prog} in qemu"
+    COMMAND ${CMAKE_COMMAND} -DTIMEOUT=${LEEWAY_TIMEOUT} -DQEMU=${LEEWAY_QEMU} -DELF=$<TARGET_FILE:${prog}>
+            -P ${PROJECT_SOURCE_DIR}/cmake/LeewayRunMcuTest.cmake)
+  set_tests_properties("mcu: ${prog} in qemu" PROPERTIES LABELS mcu TIMEOUT 150)
+endforeach()
+
+# Size and stack table (markdown) of the firmware at this build's optimization level.
+add_custom_target(mcu_report
+  COMMAND ${CMAKE_COMMAND}
+    -DFIRMWARE=$<TARGET_FILE:leeway_firmware> -DSELFTEST=$<TARGET_FILE:leeway_selftest>
+    -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM} -DTIMEOUT=${LEEWAY_TIMEOUT} -DQEMU=${LEEWAY_QEMU}
+    -DOBJ_DIR=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/leeway_firmware.dir
+    -DOUT=${PROJECT_BINARY_DIR}/mcu_report.md
+    -P ${PROJECT_SOURCE_DIR}/cmake/LeewayMcuReport.cmake
+  DEPENDS leeway_firmware leeway_selftest
+  USES_TERMINAL
+  VERBATIM)
+
+# The machinery checks itself: a program that uses the heap must not link, one that uses double
+# precision must be rejected after linking, and an exit status must reach the host.
+leeway_mcu_executable(leeway_probe_heap probes/heap_probe.cpp)
+leeway_mcu_executable(leeway_probe_double probes/double_probe.cpp)
+leeway_mcu_executable(leeway_probe_exit probes/exit_probe.cpp)
+set_target_properties(leeway_probe_heap leeway_probe_double PROPERTIES EXCLUDE_FROM_ALL ON EXCLUDE_FROM_DEFAULT_BUILD ON)
+target_compile_options(leeway_probe_double PRIVATE -Wno-double-promotion)
+set(expect_heap "undefined reference to `__wrap_malloc'")
+set(expect_double "link guard: .*__aeabi_d")
+foreach(probe heap double)
+  add_test(NAME "mcu: link guard rejects ${probe}"
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DTARGET=leeway_probe_${probe}
+            "-DEXPECT=${expect_${probe}}" -P ${PROJECT_SOURCE_DIR}/cmake/LeewayExpectBuildFailure.cmake)
+  set_tests_properties("mcu: link guard rejects ${probe}" PROPERTIES LABELS mcu RUN_SERIAL ON)
+endforeach()
+add_test(NAME "mcu: exit status reaches the host"
+  COMMAND ${CMAKE_COMMAND} -DTIMEOUT=${LEEWAY_TIMEOUT} -DQEMU=${LEEWAY_QEMU}
+          -DELF=$<TARGET_FILE:leeway_probe_exit> -DEXPECT=3
+          -P ${PROJECT_SOURCE_DIR}/cmake/LeewayExpectExit.cmake)
+set_tests_properties("mcu: exit status reaches the host" PROPERTIES LABELS mcu)

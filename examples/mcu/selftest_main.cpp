@@ -1,0 +1,12 @@
+// The self-tests of every layer, run on the emulated Cortex-M4F; the closing line is
+// "N passed, M failed" and the exit status is the number of failed checks (capped at 255).
+#include "board.hpp"
+#include "checks.hpp"
+
+extern "C" int app_main() {
+  leeway::mcu::write("leeway self-tests on Cortex-M4F (float)\n");
+  leeway::selftest::Runner r(leeway::mcu::write);
+  leeway::selftest::run_all(r);
+  const int failed = r.summary();
+  return failed > 255 ? 255 : failed;
+}
