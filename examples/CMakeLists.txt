@@ -1,9 +1,12 @@
-# leeway's examples (host only). Each examples/*.cpp becomes an executable of the same name.
+# leeway's examples (host only). Each examples/*.cpp becomes an executable of the same name,
+# linked with the loop library (examples/loop) and CLI11.
+find_package(CLI11 CONFIG REQUIRED)
+add_subdirectory(loop)
 file(GLOB example_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 foreach(src IN LISTS example_sources)
   get_filename_component(name "${src}" NAME_WE)
   add_executable(${name} "${src}")
-  target_link_libraries(${name} PRIVATE leeway::dev)
+  target_link_libraries(${name} PRIVATE leeway::dev leeway_loop CLI11::CLI11)
 endforeach()
 
 # The demo run by `cmake --workflow --preset demo`. Until the simulated aircraft and the

@@ -24,7 +24,13 @@ foreach(layer IN LISTS leeway_layers)
     add_executable(${target} ${layer_sources})
     target_link_libraries(${target} PRIVATE leeway_test_support)
     if(TARGET leeway_loop AND layer STREQUAL "loop")
+      # The loop tests read the real flights beside the checkout and write only into the build tree.
       target_link_libraries(${target} PRIVATE leeway_loop)
+      target_compile_definitions(${target} PRIVATE
+        LEEWAY_ALFA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/alfa"
+        LEEWAY_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/loop_out"
+        LEEWAY_REPLAY_FLIGHT="$<TARGET_FILE:replay_flight>")
+      add_dependencies(${target} replay_flight)
     endif()
     catch_discover_tests(${target}
       TEST_PREFIX "${layer}:"

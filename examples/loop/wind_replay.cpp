@@ -1,0 +1,96 @@
+#include "wind_replay.hpp"
+
+#include "leeway/core/velocity_triangle.hpp"
+
+namespace leeway::loop {
+
+WindTrack raw_triangle(const FlightLog& f) {
+  WindTrack w{"triangle", "raw 2-D triangle", {}, {}, {}};
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Vector2<double> v = wind_from_triangle(Vector2<double>(f.gps_vn[i], f.gps_ve[i]), f.yaw[i],
+                                                 f.tas[i] * std::cos(f.pitch[i]));
+    w.n.push_back(v(0));
+    w.e.push_back(v(1));
+  }
+  return w;
+}
+
+WindTrack low_pass(const FlightLog& f, double tau_s) {
+  const WindTrack raw = raw_triangle(f);
+  const int tau = static_cast<int>(std::lround(tau_s));
+  WindTrack w{"lowpass" + std::to_string(tau), "low-pass of the triangle, tau " + std::to_string(tau) + " s", {}, {}, {}};
+  const double k = f.dt / (tau_s + f.dt);
+  double n = raw.n.empty() ? 0.0 : raw.n[0], e = raw.e.empty() ? 0.0 : raw.e[0];
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    n += k * (raw.n[i] - n);
+    e += k * (raw.e[i] - e);
+    w.n.push_back(n);
+    w.e.push_back(e);
+  }
+  return w;
+}
+
+WindTrack autopilot_wind(const FlightLog& f) { return {"autopilot", "the autopilot's own estimate", f.ap_wind_n, f.ap_wind_e, {}}; }
+
+WindTrack zero_wind(const FlightLog& f) {
+  return {"zero", "zero wind", std::vector<double>(f.size(), 0.0), std::vector<double>(f.size(), 0.0), {}};
+}
+
+std::vector<WindTrack> all_estimators(const FlightLog& f) {
+  std::vector<WindTrack> out;
+  if (f.has_autopilot_wind) out.push_back(autopilot_wind(f));
+  out.push_back(zero_wind(f));
+  if (f.has_airspeed) {
+    out.push_back(raw_triangle(f));
+    out.push_back(low_pass(f, 10.0));
+    out.push_back(low_pass(f, 30.0));
+  }
+  return out;
+}
+
+namespace {
+double mean_ground_speed(const FlightLog& f) {
+  double s = 0;
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (!f.usable(i)) continue;
+    s += std::hypot(f.gps_vn[i], f.gps_ve[i]);
+    ++c;
+  }
+  return c ? s / static_cast<double>(c) : 0.0;
+}
+}  // namespace
+
+Score prediction_score(const FlightLog& f, const WindTrack& w, double horizon_s) {
+  const auto h = static_cast<std::size_t>(std::lround(horizon_s / f.dt));
+  const double fallback_airspeed = f.has_airspeed ? 0.0 : mean_ground_speed(f);
+  double sum = 0;
+  Score s;
+  for (std::size_t i = 0; i + h < f.size(); ++i) {
+    const std::size_t j = i + h;
+    if (!f.usable(i) || !f.usable(j)) continue;
+    double va = f.tas[j];
+    if (!f.has_airspeed) va = w.airspeed.empty() ? fallback_airspeed : w.airspeed[i];
+    const Vector2<double> pred = ground_velocity(f.yaw[j], va * std::cos(f.pitch[j]), Vector2<double>(w.n[i], w.e[i]));
+    const double en = f.gps_vn[j] - pred(0), ee = f.gps_ve[j] - pred(1);
+    sum += en * en + ee * ee;
+    ++s.pairs;
+  }
+  if (s.pairs) s.rms = std::sqrt(sum / static_cast<double>(s.pairs));
+  return s;
+}
+
+Score rms_difference(const FlightLog& f, const WindTrack& a, const WindTrack& b) {
+  double sum = 0;
+  Score s;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (!f.usable(i)) continue;
+    const double dn = a.n[i] - b.n[i], de = a.e[i] - b.e[i];
+    sum += dn * dn + de * de;
+    ++s.pairs;
+  }
+  if (s.pairs) s.rms = std::sqrt(sum / static_cast<double>(s.pairs));
+  return s;
+}
+
+}  // namespace leeway::loop

@@ -1,0 +1,50 @@
+// Wind estimators replayed over a real flight, and the truth-free score that judges them:
+// how well the wind estimated at time t predicts the GNSS ground velocity at t + H from the
+// airspeed and heading at t + H (horizontal air velocity = true airspeed x cos(pitch) along
+// yaw). The autopilot's own estimate, zero wind and low-passes of the raw triangle are the
+// references (issue 8); leeway's estimators are scored beside them.
+#pragma once
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "flight_log.hpp"
+
+namespace leeway::loop {
+
+/// One estimator's wind (toward, NED) at every sample, using data up to that sample only.
+struct WindTrack {
+  std::string key;    ///< short name used in files ("wind_ekf")
+  std::string label;  ///< human-readable name
+  std::vector<double> n, e;
+  /// Airspeed the estimator implies, for flights without an airspeed sensor (else empty).
+  std::vector<double> airspeed;
+};
+
+/// Root mean square and the number of pairs it was taken over.
+struct Score {
+  double rms = std::numeric_limits<double>::quiet_NaN();
+  std::size_t pairs = 0;
+};
+
+/// The raw 2-D triangle at each sample: GNSS velocity - TAS cos(pitch) along yaw.
+WindTrack raw_triangle(const FlightLog& f);
+/// First-order low-pass of the raw triangle, k = dt / (tau + dt), seeded with the first raw sample.
+WindTrack low_pass(const FlightLog& f, double tau_s);
+/// The autopilot's own logged estimate.
+WindTrack autopilot_wind(const FlightLog& f);
+/// Zero wind.
+WindTrack zero_wind(const FlightLog& f);
+/// Every estimator that applies to this flight (references first, then leeway's).
+std::vector<WindTrack> all_estimators(const FlightLog& f);
+
+/// RMS of |v_gnss(t+H) - (w(t) + v_air(t+H))| over pairs whose both samples are usable.
+/// Without an airspeed sensor, v_air uses the track's own airspeed (or, for a track without
+/// one, the mean ground speed of the usable samples).
+Score prediction_score(const FlightLog& f, const WindTrack& w, double horizon_s);
+/// RMS of the horizontal difference between two tracks over usable samples.
+Score rms_difference(const FlightLog& f, const WindTrack& a, const WindTrack& b);
+
+}  // namespace leeway::loop

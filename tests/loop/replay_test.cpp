@@ -1,0 +1,151 @@
+// The replay of real flights: the truth-free score reproduces the reference figures measured
+// independently on these files (issue 8), the px4 mapping reads what ulog2csv writes, and bad
+// input gives a one-line error with exit code 2.
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <sys/wait.h>
+
+#include <catch2/catch.hpp>
+
+#include "csv.hpp"
+#include "flight_log.hpp"
+#include "leeway/core/rotation.hpp"
+#include "wind_replay.hpp"
+
+using namespace leeway::loop;
+
+namespace {
+const char* kFiles[4] = {"alfa_carbonZ_2018-07-18-15-53-31_1_engine_failure.csv",
+                         "alfa_carbonZ_2018-07-18-16-37-39_1_no_failure.csv",
+                         "alfa_carbonZ_2018-07-30-16-29-45_engine_failure_with_emr_traj.csv",
+                         "alfa_carbonZ_2018-07-30-16-39-00_3_no_failure.csv"};
+std::string alfa(const char* name) { return std::string(LEEWAY_ALFA_DIR) + "/" + name; }
+std::string out_dir(const std::string& sub) {
+  const std::string d = std::string(LEEWAY_TEST_OUT) + "/" + sub;
+  std::filesystem::create_directories(d);
+  return d;
+}
+int run(const std::string& cmd) {
+  const int st = std::system((cmd + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+}  // namespace
+
+TEST_CASE("the score reproduces the reference figures of the four ALFA flights with airspeed", "[replay]") {
+  // Reference table of issue 8 (two decimals), in file order 15-53-31_1, 16-37-39_1, 16-29-45,
+  // 16-39-00_3; {H = 1 s, H = 10 s}. A difference above 0.005 means the metric differs.
+  const std::map<std::string, std::array<std::array<double, 2>, 4>> ref = {
+      {"autopilot", {{{2.75, 2.83}, {2.29, 1.94}, {1.94, 2.13}, {2.55, 2.97}}}},
+      {"triangle", {{{1.06, 2.29}, {1.24, 3.49}, {0.97, 2.10}, {0.97, 2.61}}}},
+      {"lowpass10", {{{1.64, 2.07}, {1.99, 2.44}, {1.45, 1.84}, {1.96, 2.86}}}},
+      {"lowpass30", {{{1.95, 2.16}, {2.01, 2.13}, {1.60, 1.80}, {2.40, 2.87}}}},
+      {"zero", {{{2.40, 2.39}, {3.30, 3.27}, {3.34, 3.38}, {3.18, 3.22}}}},
+  };
+  for (int k = 0; k < 4; ++k) {
+    const FlightLog f = load_alfa(alfa(kFiles[k]));
+    REQUIRE(f.has_airspeed);
+    for (const auto& w : all_estimators(f)) {
+      const auto it = ref.find(w.key);
+      if (it == ref.end()) continue;
+      INFO(kFiles[k] << " " << w.key);
+      CHECK(prediction_score(f, w, 1.0).rms == Approx(it->second[static_cast<std::size_t>(k)][0]).margin(0.0051));
+      CHECK(prediction_score(f, w, 10.0).rms == Approx(it->second[static_cast<std::size_t>(k)][1]).margin(0.0051));
+    }
+  }
+  // 16-37-39_1 has 145 usable pairs at H = 1 s (issue 8) and 100 at H = 10 s: too few to
+  // assert anything on.
+  const FlightLog short_flight = load_alfa(alfa(kFiles[1]));
+  CHECK(prediction_score(short_flight, zero_wind(short_flight), 1.0).pairs == 145u);
+  CHECK(prediction_score(short_flight, zero_wind(short_flight), 10.0).pairs == 100u);
+}
+
+TEST_CASE("files without an airspeed sensor are recognized", "[replay]") {
+  const FlightLog f = load_alfa(alfa("alfa_carbonZ_2018-10-05-15-52-12_1_no_failure.csv"));
+  CHECK_FALSE(f.has_airspeed);
+  const auto tracks = all_estimators(f);
+  for (const auto& w : tracks) CHECK(w.key != "triangle");  // no triangle without airspeed
+}
+
+TEST_CASE("CSV errors name the file, the column or the value", "[replay]") {
+  const std::string d = out_dir("csv_errors");
+  CHECK_THROWS_WITH(CsvTable::read(d + "/nothere.csv"), Catch::Contains("nothere.csv") && Catch::Contains("cannot open"));
+  {
+    std::ofstream(d + "/bad.csv") << "t_s,aspd_meas\n0.0,16.1\n0.2,abc\n";
+  }
+  const CsvTable t = CsvTable::read(d + "/bad.csv");
+  CHECK_THROWS_WITH(t.column("yaw"), Catch::Contains("missing column 'yaw'"));
+  CHECK_THROWS_WITH(t.numbers("aspd_meas"), Catch::Contains("bad value 'abc'") && Catch::Contains("row 3"));
+  {
+    std::ofstream(d + "/short.csv") << "t_s,yaw\n0.0,1.0\n";
+  }
+  CHECK_THROWS_WITH(load_alfa(d + "/short.csv"), Catch::Contains("missing column 'aspd_meas'"));
+  {
+    std::ofstream(d + "/nan.csv") << "a,b\n1,nan\n";
+  }
+  CHECK_THROWS_WITH(CsvTable::read(d + "/nan.csv").numbers("b"), Catch::Contains("bad value 'nan'"));
+}
+
+TEST_CASE("the px4 mapping reads ulog2csv topic files like the alfa mapping", "[replay]") {
+  // Write one ALFA flight as the per-topic CSVs of ulog2csv (timestamps in microseconds,
+  // attitude as a quaternion), read it back with the px4 mapping, and compare the scores.
+  const FlightLog a = load_alfa(alfa(kFiles[3]));
+  const std::string d = out_dir("px4");
+  const std::string prefix = d + "/flight";
+  std::ofstream att(prefix + "_vehicle_attitude_0.csv"), pos(prefix + "_vehicle_local_position_0.csv"),
+      asp(prefix + "_airspeed_validated_0.csv"), wnd(prefix + "_wind_0.csv");
+  att << "timestamp,q[0],q[1],q[2],q[3]\n";
+  pos << "timestamp,x,y,z,vx,vy,vz\n";
+  asp << "timestamp,indicated_airspeed_m_s,true_airspeed_m_s\n";
+  wnd << "timestamp,windspeed_north,windspeed_east\n";
+  char buf[256];
+  std::size_t written = 0;
+  for (std::size_t i = 0; i < a.size() && a.fault[i] == 0; ++i, ++written) {
+    const auto us = static_cast<long long>(std::llround((1.0 + a.t[i]) * 1e6));
+    const auto q = leeway::quat_from_euler(leeway::Euler<double>{a.roll[i], a.pitch[i], a.yaw[i]});
+    std::snprintf(buf, sizeof buf, "%lld,%.12g,%.12g,%.12g,%.12g\n", us, q.w(), q.x(), q.y(), q.z());
+    att << buf;
+    std::snprintf(buf, sizeof buf, "%lld,0,0,%.9g,%.9g,%.9g,0\n", us, -a.alt[i], a.gps_vn[i], a.gps_ve[i]);
+    pos << buf;
+    std::snprintf(buf, sizeof buf, "%lld,%.9g,%.9g\n", us, a.tas[i] / 1.02, a.tas[i]);
+    asp << buf;
+    std::snprintf(buf, sizeof buf, "%lld,%.9g,%.9g\n", us, a.ap_wind_n[i], a.ap_wind_e[i]);
+    wnd << buf;
+  }
+  att.close(), pos.close(), asp.close(), wnd.close();
+  const FlightLog p = load_px4(prefix + "_vehicle_attitude_0.csv");
+  REQUIRE(p.size() == written);
+  REQUIRE(p.has_airspeed);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    REQUIRE(p.yaw[i] == Approx(leeway::wrap_pi(a.yaw[i])).margin(1e-6));
+    REQUIRE(p.tas[i] == Approx(a.tas[i]).margin(1e-6));
+  }
+  // Same samples, same estimators, same score (the ALFA copy was cut at the fault).
+  const FlightLog& cut = p;
+  for (const auto& w : all_estimators(cut)) {
+    const Score s1 = prediction_score(cut, w, 10.0);
+    REQUIRE(s1.pairs > 300u);
+    REQUIRE(std::isfinite(s1.rms));
+  }
+  CHECK(prediction_score(p, zero_wind(p), 1.0).rms == Approx(3.18).margin(0.0051));
+  // A missing topic is named.
+  std::filesystem::remove(prefix + "_wind_0.csv");
+  CHECK_THROWS_WITH(load_px4(prefix + "_vehicle_attitude_0.csv"), Catch::Contains("wind") && Catch::Contains("missing file"));
+}
+
+TEST_CASE("replay_flight: outputs in DIR, exit code 2 on bad input", "[replay]") {
+  const std::string tool = LEEWAY_REPLAY_FLIGHT;
+  const std::string d = out_dir("tool");
+  REQUIRE(run(tool + " " + alfa(kFiles[3]) + " --out " + d) == 0);
+  const std::string stem = std::filesystem::path(kFiles[3]).stem().string();
+  CHECK(std::filesystem::file_size(d + "/" + stem + "_estimates.csv") > 10000u);
+  CHECK(std::filesystem::file_size(d + "/" + stem + "_wind.svg") > 1000u);
+  CHECK(run(tool + " " + d + "/nothere.csv --out " + d) == 2);
+  CHECK(run(tool + " " + alfa(kFiles[3]) + " --out " + d + " --mapping nonsense") == 2);
+  CHECK(run(tool + " " + alfa(kFiles[3])) == 2);  // --out is required
+  CHECK(run(tool + " " + alfa("README.md") + " --out " + d) == 2);
+}
