@@ -1,0 +1,352 @@
+// Simulated sensors of a small fixed-wing aircraft, each with its own rate, errors and
+// generator: GNSS position and velocity (white noise, a Gauss-Markov position bias, latency
+// through a fixed-size delay line), Pitot true airspeed (noise, scale error), attitude and body
+// rates (noise, bias), barometric altitude (noise, bias); and faults switched on at a time
+// (Pitot frozen or drifting to zero, GNSS outage, GNSS position jump, heading-bias step).
+// Times are integer microseconds (delay_line.hpp); NED, SI; altitude is up.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "leeway/core/angles.hpp"
+#include "leeway/core/random.hpp"
+#include "leeway/core/rotation.hpp"
+#include "leeway/core/scalar.hpp"
+#include "leeway/core/status.hpp"
+#include "leeway/sim/delay_line.hpp"
+#include "leeway/sim/fixed_wing.hpp"
+
+namespace leeway::sim {
+
+/// Seconds to microseconds, rounded.
+template <class Scalar>
+inline TimeUs to_us(Scalar seconds) noexcept {
+  return static_cast<TimeUs>(std::llround(seconds * Scalar(1e6f)));
+}
+
+/// Microseconds to seconds.
+template <class Scalar>
+inline Scalar to_seconds(TimeUs t) noexcept {
+  return static_cast<Scalar>(t) * Scalar(1e-6f);
+}
+
+/// How a blocked Pitot misreads.
+enum class PitotFault : unsigned char {
+  none,           ///< healthy
+  frozen,         ///< holds the reading of the fault time (plus transducer noise)
+  drift_to_zero,  ///< the trapped pressure leaks: the reading decays to 0 with a time constant
+};
+
+/// GNSS fix as the autopilot receives it (after the latency).
+template <class Scalar>
+struct GnssReading {
+  Vector3<Scalar> position{Vector3<Scalar>::Zero()};  ///< NED [m]
+  Vector3<Scalar> velocity{Vector3<Scalar>::Zero()};  ///< NED [m/s]
+  TimeUs time_of_validity{0};  ///< when the fix was true [us] (its release time minus the latency)
+  bool valid{false};           ///< a fix is available (false before the first one and in an outage)
+  bool fresh{false};           ///< a new fix arrived in the last update
+};
+
+/// Pitot true airspeed.
+template <class Scalar>
+struct AirspeedReading {
+  Scalar true_airspeed{0};  ///< [m/s]
+  TimeUs time{0};
+  bool valid{false};
+  bool fresh{false};
+};
+
+/// Attitude and body rates (an AHRS output).
+template <class Scalar>
+struct AttitudeReading {
+  Euler<Scalar> attitude{};                             ///< [rad]
+  Vector3<Scalar> body_rates{Vector3<Scalar>::Zero()};  ///< [rad/s], FRD
+  TimeUs time{0};
+  bool valid{false};
+  bool fresh{false};
+};
+
+/// Barometric altitude above the NED origin (up).
+template <class Scalar>
+struct BaroReading {
+  Scalar altitude{0};  ///< [m], up
+  TimeUs time{0};
+  bool valid{false};
+  bool fresh{false};
+};
+
+/// Everything the sensors report.
+template <class Scalar>
+struct SensorReadings {
+  GnssReading<Scalar> gnss{};
+  AirspeedReading<Scalar> airspeed{};
+  AttitudeReading<Scalar> attitude{};
+  BaroReading<Scalar> baro{};
+};
+
+/// The sensor suite. GnssSlots is the capacity of the GNSS delay line (latency x rate + 2 at most).
+template <class Scalar, int GnssSlots = 8>
+class Sensors {
+ public:
+  using Readings = SensorReadings<Scalar>;
+
+  /// GNSS receiver. Defaults: a u-blox M8-class receiver.
+  struct GnssParams {
+    Scalar rate_hz = Scalar(5);                  ///< ArduPilot GPS_RATE_MS 200 ms
+    Scalar position_noise_h = Scalar(0.2f);      ///< white, per horizontal axis [m]; chosen
+    Scalar position_noise_v = Scalar(0.4f);      ///< white, down [m]; chosen
+    Scalar velocity_noise_h = Scalar(0.05f);     ///< [m/s]; u-blox M8 datasheet velocity accuracy 0.05 m/s
+    Scalar velocity_noise_v = Scalar(0.1f);      ///< [m/s]; chosen
+    Scalar bias_sigma_h = Scalar(1);             ///< stationary sigma of the wandering bias, per axis [m]; chosen (M8 CEP 2.5 m)
+    Scalar bias_sigma_v = Scalar(2);             ///< [m]; chosen
+    Scalar bias_time_constant = Scalar(120);     ///< Gauss-Markov correlation time [s]; chosen
+    Scalar latency = Scalar(0.11f);              ///< [s]; PX4 EKF2_GPS_DELAY 110 ms
+  };
+  /// Pitot-static true airspeed.
+  struct PitotParams {
+    Scalar rate_hz = Scalar(20);      ///< chosen
+    Scalar noise = Scalar(0.2f);      ///< [m/s]; PX4 TECS FW_T_SPD_STD 0.2 m/s (earlier default)
+    Scalar scale_error = Scalar(0.02f);  ///< reading = (1 + scale_error) * true airspeed; chosen
+  };
+  /// Attitude and rates.
+  struct AttitudeParams {
+    Scalar rate_hz = Scalar(50);
+    Scalar roll_pitch_noise = deg_to_rad(Scalar(0.2f));  ///< [rad]; chosen
+    Scalar yaw_noise = deg_to_rad(Scalar(0.5f));         ///< [rad]; chosen
+    Scalar roll_bias = deg_to_rad(Scalar(0.3f));         ///< [rad]; chosen
+    Scalar pitch_bias = deg_to_rad(Scalar(-0.3f));       ///< [rad]; chosen
+    Scalar yaw_bias = deg_to_rad(Scalar(1));             ///< [rad]; chosen (magnetometer heading)
+    Scalar rate_noise = Scalar(0.005f);                  ///< gyro [rad/s]; chosen
+  };
+  /// Barometric altimeter.
+  struct BaroParams {
+    Scalar rate_hz = Scalar(20);   ///< chosen
+    Scalar noise = Scalar(0.3f);   ///< [m]; chosen
+    Scalar bias = Scalar(1);       ///< [m]; chosen
+  };
+  /// Faults, each switched on at a time [s].
+  struct Faults {
+    PitotFault pitot = PitotFault::none;
+    Scalar pitot_start = Scalar(0);
+    Scalar pitot_decay_time = Scalar(5);  ///< drift_to_zero time constant [s]
+    bool gnss_outage = false;
+    Scalar gnss_outage_start = Scalar(0);
+    Scalar gnss_outage_end = Scalar(0);   ///< fixes resume after this time
+    bool gnss_jump = false;
+    Scalar gnss_jump_start = Scalar(0);
+    Vector3<Scalar> gnss_jump_offset{Vector3<Scalar>::Zero()};  ///< added to every fix from then on [m]
+    bool heading_step = false;
+    Scalar heading_step_start = Scalar(0);
+    Scalar heading_step_size = Scalar(0);  ///< added to the yaw bias from then on [rad]
+  };
+  struct Params {
+    GnssParams gnss{};
+    PitotParams pitot{};
+    AttitudeParams attitude{};
+    BaroParams baro{};
+    Faults faults{};
+
+    /// Error-free sensors (no noise, bias, scale error or latency): for tests and oracles.
+    static Params ideal() noexcept {
+      Params p;
+      p.gnss.position_noise_h = p.gnss.position_noise_v = Scalar(0);
+      p.gnss.velocity_noise_h = p.gnss.velocity_noise_v = Scalar(0);
+      p.gnss.bias_sigma_h = p.gnss.bias_sigma_v = Scalar(0);
+      p.gnss.latency = Scalar(0);
+      p.pitot.noise = p.pitot.scale_error = Scalar(0);
+      p.attitude.roll_pitch_noise = p.attitude.yaw_noise = p.attitude.rate_noise = Scalar(0);
+      p.attitude.roll_bias = p.attitude.pitch_bias = p.attitude.yaw_bias = Scalar(0);
+      p.baro.noise = p.baro.bias = Scalar(0);
+      return p;
+    }
+
+    bool valid() const noexcept {
+      const GnssParams& g = gnss;
+      const Faults& f = faults;
+      if (!all_finite(g.rate_hz, g.position_noise_h, g.position_noise_v, g.velocity_noise_h, g.velocity_noise_v,
+                      g.bias_sigma_h, g.bias_sigma_v, g.bias_time_constant, g.latency))
+        return false;
+      if (!all_finite(pitot.rate_hz, pitot.noise, pitot.scale_error, attitude.rate_hz, attitude.roll_pitch_noise,
+                      attitude.yaw_noise, attitude.roll_bias, attitude.pitch_bias, attitude.yaw_bias,
+                      attitude.rate_noise, baro.rate_hz, baro.noise, baro.bias))
+        return false;
+      if (!all_finite(f.pitot_start, f.pitot_decay_time, f.gnss_outage_start, f.gnss_outage_end, f.gnss_jump_start,
+                      f.gnss_jump_offset, f.heading_step_start, f.heading_step_size))
+        return false;
+      const auto rate_ok = [](Scalar hz) { return hz >= Scalar(0.1f) && hz <= Scalar(1000); };
+      if (!(rate_ok(g.rate_hz) && rate_ok(pitot.rate_hz) && rate_ok(attitude.rate_hz) && rate_ok(baro.rate_hz)))
+        return false;
+      if (!(g.position_noise_h >= Scalar(0) && g.position_noise_v >= Scalar(0) && g.velocity_noise_h >= Scalar(0) &&
+            g.velocity_noise_v >= Scalar(0) && g.bias_sigma_h >= Scalar(0) && g.bias_sigma_v >= Scalar(0) &&
+            g.bias_time_constant > Scalar(0) && g.latency >= Scalar(0) && g.latency <= Scalar(2)))
+        return false;
+      // The delay line must hold every fix in flight: floor(latency * rate) + 1 of them.
+      if (!(g.latency * g.rate_hz + Scalar(2) <= Scalar(GnssSlots))) return false;
+      if (!(pitot.noise >= Scalar(0) && pitot.scale_error > Scalar(-0.5f) && pitot.scale_error < Scalar(0.5f) &&
+            attitude.roll_pitch_noise >= Scalar(0) && attitude.yaw_noise >= Scalar(0) &&
+            attitude.rate_noise >= Scalar(0) && baro.noise >= Scalar(0)))
+        return false;
+      return f.pitot_decay_time > Scalar(0) && f.gnss_outage_end >= f.gnss_outage_start;
+    }
+  };
+
+  Sensors() noexcept { reset(0u, 0); }
+
+  /// Sets the constants (invalid_params leaves everything as it was) and restarts with seed 0.
+  [[nodiscard]] Status configure(const Params& p) noexcept {
+    if (!p.valid()) return Status::invalid_params;
+    params_ = p;
+    reset(0u, 0);
+    return Status::ok;
+  }
+
+  /// Restarts every sensor at time t0 (first samples due at t0) with generators seeded from
+  /// `seed`; the GNSS bias starts in its stationary distribution.
+  void reset(std::uint64_t seed, TimeUs t0) noexcept {
+    const Params& p = params_;
+    SplitMix64 sm(seed);
+    gnss_gen_ = Pcg32(sm.next());
+    pitot_gen_ = Pcg32(sm.next());
+    attitude_gen_ = Pcg32(sm.next());
+    baro_gen_ = Pcg32(sm.next());
+    period_gnss_ = period_of(p.gnss.rate_hz);
+    period_pitot_ = period_of(p.pitot.rate_hz);
+    period_attitude_ = period_of(p.attitude.rate_hz);
+    period_baro_ = period_of(p.baro.rate_hz);
+    latency_ = to_us(p.gnss.latency);
+    next_gnss_ = next_pitot_ = next_attitude_ = next_baro_ = t0;
+    last_update_ = t0;
+    const Scalar phi = std::exp(-Scalar(1) / (p.gnss.rate_hz * p.gnss.bias_time_constant));
+    bias_decay_ = phi;
+    bias_drive_ = std::sqrt(-std::expm1(Scalar(-2) / (p.gnss.rate_hz * p.gnss.bias_time_constant)));
+    for (int i = 0; i < 3; ++i) bias_(i) = draw(gnss_gen_, bias_sigma(i));
+    delay_.clear();
+    pitot_frozen_ = Scalar(0);
+    pitot_captured_ = false;
+    readings_ = Readings{};
+  }
+
+  /// Samples every sensor that is due at time t [us] from the true state. Rejects a time
+  /// before the previous update and a non-finite truth, with nothing changed.
+  [[nodiscard]] Status update(TimeUs t, const AircraftState<Scalar>& truth) noexcept {
+    if (!all_finite(truth.position, truth.ground_velocity, truth.airspeed, truth.body_rates, truth.attitude.roll,
+                    truth.attitude.pitch, truth.attitude.yaw))
+      return Status::rejected_non_finite;
+    if (t < last_update_) return Status::rejected_bad_dt;
+    last_update_ = t;
+    const Faults& f = params_.faults;
+    readings_.gnss.fresh = readings_.airspeed.fresh = readings_.attitude.fresh = readings_.baro.fresh = false;
+
+    // GNSS: sample into the delay line, release what is due.
+    const bool outage = f.gnss_outage && t >= to_us(f.gnss_outage_start) && t < to_us(f.gnss_outage_end);
+    if (due(t, next_gnss_, period_gnss_)) {
+      const GnssParams& g = params_.gnss;
+      for (int i = 0; i < 3; ++i) bias_(i) = bias_decay_ * bias_(i) + bias_drive_ * draw(gnss_gen_, bias_sigma(i));
+      GnssReading<Scalar> fix;
+      fix.position = truth.position + bias_ +
+                     Vector3<Scalar>(draw(gnss_gen_, g.position_noise_h), draw(gnss_gen_, g.position_noise_h),
+                                     draw(gnss_gen_, g.position_noise_v));
+      if (f.gnss_jump && t >= to_us(f.gnss_jump_start)) fix.position += f.gnss_jump_offset;
+      fix.velocity = truth.ground_velocity +
+                     Vector3<Scalar>(draw(gnss_gen_, g.velocity_noise_h), draw(gnss_gen_, g.velocity_noise_h),
+                                     draw(gnss_gen_, g.velocity_noise_v));
+      fix.time_of_validity = t;
+      fix.valid = true;
+      if (!outage) (void)delay_.push(fix, t + latency_);  // capacity guaranteed by Params::valid()
+    }
+    GnssReading<Scalar> out;
+    if (delay_.pop_due(t, out) > 0 && !outage) {
+      out.fresh = true;
+      readings_.gnss = out;
+    }
+    if (outage) {
+      delay_.clear();
+      readings_.gnss.valid = false;
+    }
+
+    // Pitot.
+    if (due(t, next_pitot_, period_pitot_)) {
+      const PitotParams& pp = params_.pitot;
+      Scalar base = (Scalar(1) + pp.scale_error) * truth.airspeed;
+      if (f.pitot != PitotFault::none && t >= to_us(f.pitot_start)) {
+        if (!pitot_captured_) {
+          pitot_frozen_ = base;
+          pitot_captured_ = true;
+        }
+        base = pitot_frozen_;
+        if (f.pitot == PitotFault::drift_to_zero)
+          base *= std::exp(-to_seconds<Scalar>(t - to_us(f.pitot_start)) / f.pitot_decay_time);
+      }
+      readings_.airspeed.true_airspeed = std::fmax(base + draw(pitot_gen_, pp.noise), Scalar(0));
+      readings_.airspeed.time = t;
+      readings_.airspeed.valid = readings_.airspeed.fresh = true;
+    }
+
+    // Attitude and rates.
+    if (due(t, next_attitude_, period_attitude_)) {
+      const AttitudeParams& a = params_.attitude;
+      Scalar yaw_bias = a.yaw_bias;
+      if (f.heading_step && t >= to_us(f.heading_step_start)) yaw_bias += f.heading_step_size;
+      AttitudeReading<Scalar>& r = readings_.attitude;
+      r.attitude.roll = wrap_pi(truth.attitude.roll + a.roll_bias + draw(attitude_gen_, a.roll_pitch_noise));
+      r.attitude.pitch = clamp(truth.attitude.pitch + a.pitch_bias + draw(attitude_gen_, a.roll_pitch_noise),
+                               -half_pi<Scalar>, half_pi<Scalar>);
+      r.attitude.yaw = wrap_pi(truth.attitude.yaw + yaw_bias + draw(attitude_gen_, a.yaw_noise));
+      r.body_rates = truth.body_rates + Vector3<Scalar>(draw(attitude_gen_, a.rate_noise),
+                                                        draw(attitude_gen_, a.rate_noise),
+                                                        draw(attitude_gen_, a.rate_noise));
+      r.time = t;
+      r.valid = r.fresh = true;
+    }
+
+    // Barometer.
+    if (due(t, next_baro_, period_baro_)) {
+      const BaroParams& b = params_.baro;
+      readings_.baro.altitude = -truth.position(2) + b.bias + draw(baro_gen_, b.noise);
+      readings_.baro.time = t;
+      readings_.baro.valid = readings_.baro.fresh = true;
+    }
+    return Status::ok;
+  }
+
+  /// The latest readings; `fresh` marks those that arrived in the last update.
+  const Readings& readings() const noexcept { return readings_; }
+  /// The GNSS position bias now (NED) [m] (without a jump fault).
+  const Vector3<Scalar>& gnss_bias() const noexcept { return bias_; }
+  const Params& params() const noexcept { return params_; }
+
+ private:
+  static TimeUs period_of(Scalar hz) noexcept { return to_us(Scalar(1) / hz); }
+
+  // True when a sample is due at t; then moves the schedule on by one period (or past t).
+  static bool due(TimeUs t, TimeUs& next, TimeUs period) noexcept {
+    if (t < next) return false;
+    next += period;
+    if (next <= t) next = t + period;
+    return true;
+  }
+
+  // sigma * N(0, 1); no draw (and no use of the generator) when sigma is 0.
+  static Scalar draw(Pcg32& gen, Scalar sigma) noexcept {
+    return sigma > Scalar(0) ? sigma * normal<Scalar>(gen) : Scalar(0);
+  }
+
+  Scalar bias_sigma(int axis) const noexcept {
+    return axis < 2 ? params_.gnss.bias_sigma_h : params_.gnss.bias_sigma_v;
+  }
+
+  Params params_{};
+  Pcg32 gnss_gen_{0u}, pitot_gen_{1u}, attitude_gen_{2u}, baro_gen_{3u};
+  TimeUs period_gnss_{1}, period_pitot_{1}, period_attitude_{1}, period_baro_{1}, latency_{0};
+  TimeUs next_gnss_{0}, next_pitot_{0}, next_attitude_{0}, next_baro_{0};
+  TimeUs last_update_{0};
+  Scalar bias_decay_{1}, bias_drive_{0};
+  Vector3<Scalar> bias_{Vector3<Scalar>::Zero()};
+  DelayLine<GnssReading<Scalar>, GnssSlots> delay_{};
+  Scalar pitot_frozen_{0};
+  bool pitot_captured_{false};
+  Readings readings_{};
+};
+
+}  // namespace leeway::sim
