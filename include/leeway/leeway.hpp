@@ -4,3 +4,4 @@
 #pragma once
 
 #include "leeway/core.hpp"
+#include "leeway/filter.hpp"

@@ -7,10 +7,12 @@
 namespace leeway::selftest {
 
 void checks_core(Runner& r);
+void checks_filter(Runner& r);
 
 /// Runs every layer's checks in order.
 inline void run_all(Runner& r) {
   checks_core(r);
+  checks_filter(r);
 }
 
 }  // namespace leeway::selftest

@@ -1,0 +1,97 @@
+// Extended Kalman filter Ekf<Scalar, Nx> (Gelb 1974, "Applied Optimal Estimation", 6.1):
+// predict x = f(x, dt), P = F P F^T + Q; update with the model linearized at the prior,
+// Joseph form and symmetrization (filter_core.hpp), NIS gating (gating.hpp). Models are plain
+// types (models.hpp); a measurement model carries its own size, so one filter fuses
+// measurements of different sizes. Scalar measurements need no matrix inverse.
+#pragma once
+
+#include <cmath>
+
+#include "leeway/core/scalar.hpp"
+#include "leeway/core/status.hpp"
+#include "leeway/filter/filter_core.hpp"
+#include "leeway/filter/gating.hpp"
+#include "leeway/filter/models.hpp"
+
+namespace leeway {
+
+/// Extended Kalman filter on a state of Nx components.
+template <class Scalar, int Nx>
+class Ekf : public detail::FilterCore<Scalar, Nx> {
+  using Base = detail::FilterCore<Scalar, Nx>;
+
+ public:
+  using typename Base::StateMatrix;
+  using typename Base::StateVector;
+
+  /// Filter parameters.
+  struct Params {
+    /// Longest accepted prediction step [s] (default 1 s: ten missed 10 Hz cycles).
+    Scalar dt_max{Scalar(1)};
+    /// Optional variance floors and caps (default none).
+    CovarianceBounds<Scalar, Nx> bounds{};
+    /// dt_max > 0 and finite, bounds valid.
+    bool valid() const noexcept { return dt_max > Scalar(0) && std::isfinite(dt_max) && bounds.valid(); }
+  };
+
+  Ekf() = default;
+
+  /// Sets the parameters (kept when invalid: returns invalid_params). The new bounds apply
+  /// from the next predict or update.
+  [[nodiscard]] Status set_params(const Params& p) noexcept {
+    if (!p.valid()) return Status::invalid_params;
+    params_ = p;
+    this->bounds_ = p.bounds;
+    return Status::ok;
+  }
+  /// Parameters in force.
+  const Params& params() const noexcept { return params_; }
+
+  /// Prediction over dt with a process model (models.hpp). Rejected, state unchanged:
+  /// not_initialized; rejected_non_finite for a non-finite dt or a non-finite result;
+  /// rejected_bad_dt for dt <= 0 or dt > dt_max.
+  template <class Process>
+  [[nodiscard]] Status predict(const Process& model, Scalar dt) noexcept {
+    if (!this->initialized_) return Status::not_initialized;
+    if (!std::isfinite(dt)) return Status::rejected_non_finite;
+    if (!(dt > Scalar(0)) || dt > params_.dt_max) return Status::rejected_bad_dt;
+    const StateVector x = model.propagate(this->x_, dt);
+    StateMatrix p;
+    if constexpr (detail::has_identity_jacobian<Process>::value) {
+      p = this->p_ + StateMatrix(model.noise(this->x_, dt));
+    } else {
+      const StateMatrix f = model.jacobian(this->x_, dt);
+      p = f * this->p_ * f.transpose() + StateMatrix(model.noise(this->x_, dt));
+    }
+    return this->commit_prediction(x, p);
+  }
+
+  /// Measurement update with model M (size M::size, 1 to 4) and measurement z, gated by
+  /// `gate`. Rejected, state unchanged: not_initialized; rejected_non_finite for a non-finite
+  /// z or a non-finite h(x), H or R; numerically_singular for an innovation covariance that is
+  /// not positive definite or a non-finite result; rejected_gated when NIS fails the gate.
+  template <class M>
+  [[nodiscard]] Status update(const M& model, const Vector<Scalar, M::size>& z,
+                              const Gate<Scalar>& gate = Gate<Scalar>::none()) noexcept {
+    constexpr int Nz = M::size;
+    if (!this->initialized_) return Status::not_initialized;
+    if (!is_finite(z)) return Status::rejected_non_finite;
+    Eigen::Matrix<Scalar, Nz, Nx> h = Eigen::Matrix<Scalar, Nz, Nx>::Zero();
+    const Vector<Scalar, Nz> z_pred = detail::measure_and_jacobian(model, this->x_, h);
+    const Eigen::Matrix<Scalar, Nz, Nz> r = model.noise();
+    if (!all_finite(z_pred, h, r)) return Status::rejected_non_finite;
+    const Vector<Scalar, Nz> y = detail::residual(model, z, z_pred);
+    return this->template fuse<Nz>(y, h, r, gate);
+  }
+
+  /// Scalar convenience form of update() for a model of size 1.
+  template <class M, std::enable_if_t<M::size == 1, int> = 0>
+  [[nodiscard]] Status update(const M& model, Scalar z, const Gate<Scalar>& gate = Gate<Scalar>::none()) noexcept {
+    return update(model, Vector<Scalar, 1>::Constant(z), gate);
+  }
+
+ private:
+  Params params_{};
+};
+
+}  // namespace leeway
