@@ -1,0 +1,131 @@
+// Guidance laws, one call each (line and orbit), float and double. Guide: PX4 ECL L1
+// navigate_waypoints about 730 instructions per call; target at most 0.8x (584).
+#include "leeway/guidance.hpp"
+#include "support/bench_support.hpp"
+
+namespace {
+
+template <class S>
+leeway::LinePath<S> bench_line() {
+  leeway::LinePath<S> line;
+  line.a = leeway::Vector2<S>(S(10), S(-20));
+  line.b = leeway::Vector2<S>(S(900), S(300));
+  return line;
+}
+
+template <class S>
+leeway::OrbitPath<S> bench_orbit() {
+  leeway::OrbitPath<S> o;
+  o.center = leeway::Vector2<S>(S(100), S(50));
+  o.radius = S(120);
+  o.direction = 1;
+  return o;
+}
+
+template <class S>
+void BM_l1_line(benchmark::State& state) {
+  leeway::L1Guidance<S> l1;
+  const leeway::LinePath<S> line = bench_line<S>();
+  leeway::Vector2<S> p(S(200), S(60));
+  const leeway::Vector2<S> v(S(15), S(8));
+  leeway::L1Output<S> out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p);
+    const leeway::Status s = l1.update_line(p, v, line, S(0.1), out);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out);
+  }
+}
+LEEWAY_BENCH_TEMPLATE(BM_l1_line, float);
+LEEWAY_BENCH_TEMPLATE(BM_l1_line, double);
+
+template <class S>
+void BM_l1_orbit(benchmark::State& state) {
+  leeway::L1Guidance<S> l1;
+  const leeway::OrbitPath<S> orbit = bench_orbit<S>();
+  leeway::Vector2<S> p(S(250), S(60));
+  const leeway::Vector2<S> v(S(3), S(17));
+  leeway::L1Output<S> out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p);
+    const leeway::Status s = l1.update_orbit(p, v, orbit, S(0.1), out);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out);
+  }
+}
+LEEWAY_BENCH_TEMPLATE(BM_l1_orbit, float);
+LEEWAY_BENCH_TEMPLATE(BM_l1_orbit, double);
+
+template <class S>
+void BM_vector_field_line(benchmark::State& state) {
+  leeway::VectorFieldGuidance<S> vf;
+  const leeway::LinePath<S> line = bench_line<S>();
+  leeway::Vector2<S> p(S(200), S(60));
+  const leeway::Vector2<S> v(S(15), S(8));
+  const leeway::Vector2<S> wind(S(3), S(-4));
+  leeway::VectorFieldOutput<S> out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p);
+    const leeway::Status s = vf.update_line(p, v, line, S(18), wind, out);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out);
+  }
+}
+LEEWAY_BENCH_TEMPLATE(BM_vector_field_line, float);
+LEEWAY_BENCH_TEMPLATE(BM_vector_field_line, double);
+
+template <class S>
+void BM_vector_field_orbit(benchmark::State& state) {
+  leeway::VectorFieldGuidance<S> vf;
+  const leeway::OrbitPath<S> orbit = bench_orbit<S>();
+  leeway::Vector2<S> p(S(250), S(60));
+  const leeway::Vector2<S> v(S(3), S(17));
+  const leeway::Vector2<S> wind(S(3), S(-4));
+  leeway::VectorFieldOutput<S> out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p);
+    const leeway::Status s = vf.update_orbit(p, v, orbit, S(18), wind, out);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out);
+  }
+}
+LEEWAY_BENCH_TEMPLATE(BM_vector_field_orbit, float);
+LEEWAY_BENCH_TEMPLATE(BM_vector_field_orbit, double);
+
+template <class S>
+void BM_route_update(benchmark::State& state) {
+  leeway::Route<S, 16> route;
+  (void)route.add(leeway::Vector3<S>(S(0), S(0), S(-100)));
+  (void)route.add(leeway::Vector3<S>(S(1000), S(0), S(-100)));
+  (void)route.add(leeway::Vector3<S>(S(1000), S(1000), S(-100)));
+  leeway::Vector2<S> p(S(500), S(20));
+  bool switched = false;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p);
+    const leeway::Status s = route.update(p, switched);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(switched);
+  }
+}
+LEEWAY_BENCH_TEMPLATE(BM_route_update, float);
+LEEWAY_BENCH_TEMPLATE(BM_route_update, double);
+
+template <class S>
+void BM_geodetic_to_ned(benchmark::State& state) {
+  leeway::LocalFrame<S> frame;
+  (void)frame.set_reference(leeway::Geodetic<S>{S(0.8272), S(0.14915), S(488)});
+  leeway::Geodetic<S> g{S(0.8273), S(0.14925), S(500)};
+  leeway::Vector3<S> ned;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(g);
+    const leeway::Status s = frame.to_ned(g, ned);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(ned);
+  }
+}
+LEEWAY_BENCH_TEMPLATE(BM_geodetic_to_ned, float);
+LEEWAY_BENCH_TEMPLATE(BM_geodetic_to_ned, double);
+
+}  // namespace
+
+BENCHMARK_MAIN();

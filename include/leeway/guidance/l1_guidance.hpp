@@ -1,0 +1,162 @@
+// L1 nonlinear guidance (Park, Deyst, How, "Performance and Lyapunov stability of a nonlinear
+// path-following guidance method", JGCD 30(6), 2007) in the form ArduPlane flies it
+// (AP_L1_Control): L1 = damping x period x V_g / pi, a = 4 damping^2 V_g^2 sin(eta) / L1,
+// eta = eta_1 (cross-track) + eta_2 (ground-velocity angle to the track), an optional
+// cross-track integrator, and for orbits a capture law blended with a PD on the radial error
+// plus the centripetal term. Works on ground velocity only: no wind estimate needed.
+// Lateral acceleration > 0 turns right. Cross-track positive right of track (path.hpp).
+#pragma once
+
+#include <cmath>
+
+#include "leeway/core/angles.hpp"
+#include "leeway/core/scalar.hpp"
+#include "leeway/core/status.hpp"
+#include "leeway/guidance/path.hpp"
+
+namespace leeway {
+
+/// What one L1 step produces.
+template <class Scalar>
+struct L1Output {
+  Scalar lateral_accel{0};  ///< commanded lateral acceleration [m/s^2], > 0 turns right
+  Scalar eta{0};            ///< look angle eta [rad] (line and orbit capture)
+  Scalar l1_distance{0};    ///< look-ahead distance L1 [m]
+  Scalar cross_track{0};    ///< signed cross-track error [m], positive right of track
+  bool orbit_captured{false};  ///< orbit: the PD + centripetal law is in charge
+};
+
+/// L1 guidance for lines and orbits with ArduPlane's defaults.
+template <class Scalar>
+class L1Guidance {
+ public:
+  /// Parameters (ArduPlane NAVL1_* names and defaults).
+  struct Params {
+    Scalar period{17};          ///< NAVL1_PERIOD [s], > 0
+    Scalar damping{Scalar(0.75)};  ///< NAVL1_DAMPING, in (0, 2]
+    Scalar xtrack_i_gain{Scalar(0.02)};  ///< NAVL1_XTRACK_I [1/s], 0 disables the integrator
+    Scalar xtrack_i_limit{Scalar(0.1)};  ///< integrator limit [rad] (ArduPlane: 0.1)
+    Scalar xtrack_i_window{Scalar(0.0872664626f)};  ///< integrate only while |eta_1| < this (5 deg)
+    Scalar min_l1_distance{Scalar(0.1)};  ///< floor of L1 at low ground speed [m]
+    Scalar max_dt{Scalar(1)};   ///< longest accepted step [s]
+    /// True for finite, positive values within the stated ranges.
+    bool valid() const noexcept {
+      return all_finite(period, damping, xtrack_i_gain, xtrack_i_limit, xtrack_i_window, min_l1_distance, max_dt) &&
+             period > Scalar(0) && damping > Scalar(0) && damping <= Scalar(2) && xtrack_i_gain >= Scalar(0) &&
+             xtrack_i_limit >= Scalar(0) && xtrack_i_window > Scalar(0) && min_l1_distance > Scalar(0) &&
+             max_dt > Scalar(0);
+    }
+  };
+
+  L1Guidance() = default;
+
+  /// Sets the parameters; invalid_params leaves the old ones.
+  [[nodiscard]] Status set_params(const Params& p) noexcept {
+    if (!p.valid()) return Status::invalid_params;
+    params_ = p;
+    return Status::ok;
+  }
+  const Params& params() const noexcept { return params_; }
+  /// Cross-track integrator state [rad].
+  Scalar integrator() const noexcept { return xtrack_i_; }
+  /// Clears the integrator (call on a leg change).
+  void reset() noexcept { xtrack_i_ = Scalar(0); }
+
+  /// L1 distance for a ground speed: damping x period x V_g / pi, floored.
+  Scalar l1_distance(Scalar ground_speed) const noexcept {
+    const Scalar d = params_.damping * params_.period * ground_speed / pi<Scalar>;
+    return d > params_.min_l1_distance ? d : params_.min_l1_distance;
+  }
+
+  /// Follows the directed line a -> b from position p with ground velocity v (north, east).
+  /// Behind a and farther than L1 from it, flies toward a (ArduPlane's rule). Returns
+  /// rejected_non_finite, rejected_bad_dt (dt <= 0 or > max_dt), degenerate_geometry for
+  /// coinciding a, b; on rejection neither the integrator nor `out` change.
+  [[nodiscard]] Status update_line(const Vector2<Scalar>& p, const Vector2<Scalar>& v, const LinePath<Scalar>& line,
+                                   Scalar dt, L1Output<Scalar>& out) noexcept {
+    if (!all_finite(p, v, line.a, line.b, dt)) return Status::rejected_non_finite;
+    if (!(dt > Scalar(0)) || dt > params_.max_dt) return Status::rejected_bad_dt;
+    PathPoint<Scalar> pp;
+    const Status s = line.evaluate(p, pp);
+    if (s != Status::ok) return s;
+    const Scalar vg = v.norm();
+    const Scalar l1 = l1_distance(vg);
+    const Vector2<Scalar> t = pp.tangent;
+    const Vector2<Scalar> ap = p - line.a;
+    const Scalar dist_a2 = ap.squaredNorm();
+    Scalar eta;
+    Scalar integ = xtrack_i_;
+    // Far behind the start (|ap| > L1 and along-track < -|ap| / sqrt 2): head for a.
+    if (dist_a2 > l1 * l1 && pp.along_track < Scalar(0) && pp.along_track * pp.along_track > Scalar(0.5) * dist_a2) {
+      // eta: angle from v to the direction p -> a (> 0 when a lies to the right of v).
+      eta = std::atan2(-(v(0) * ap(1) - v(1) * ap(0)), -v.dot(ap));
+    } else {
+      // eta_2: angle from the ground velocity to the track (> 0 when v points left of it).
+      const Scalar eta2 = std::atan2(-(t(0) * v(1) - t(1) * v(0)), t.dot(v));
+      const Scalar sin_eta1 = clamp(-pp.cross_track / l1, -Scalar(0.70710678f), Scalar(0.70710678f));
+      Scalar eta1 = std::asin(sin_eta1);
+      if (params_.xtrack_i_gain > Scalar(0) && std::abs(eta1) < params_.xtrack_i_window) {
+        integ = clamp(integ + eta1 * params_.xtrack_i_gain * dt, -params_.xtrack_i_limit, params_.xtrack_i_limit);
+      }
+      eta = eta1 + integ + eta2;
+    }
+    eta = clamp(eta, -half_pi<Scalar>, half_pi<Scalar>);
+    const Scalar k = Scalar(4) * params_.damping * params_.damping;
+    out.lateral_accel = k * vg * vg / l1 * std::sin(eta);
+    out.eta = eta;
+    out.l1_distance = l1;
+    out.cross_track = pp.cross_track;
+    out.orbit_captured = false;
+    xtrack_i_ = integ;
+    return Status::ok;
+  }
+
+  /// Follows an orbit: a capture law (L1 toward the circle) outside it, and once it asks for
+  /// less turn than the circle needs, a PD on the radial error (omega = 2 pi / period,
+  /// Kx = omega^2, Kv = 2 damping omega) plus the centripetal term V_t^2 / r (ArduPlane
+  /// update_loiter). Same statuses as update_line; invalid_params for a bad orbit;
+  /// degenerate_geometry at the centre. The integrator is not used.
+  [[nodiscard]] Status update_orbit(const Vector2<Scalar>& p, const Vector2<Scalar>& v, const OrbitPath<Scalar>& orbit,
+                                    Scalar dt, L1Output<Scalar>& out) const noexcept {
+    if (!all_finite(p, v, dt)) return Status::rejected_non_finite;
+    if (!(dt > Scalar(0)) || dt > params_.max_dt) return Status::rejected_bad_dt;
+    if (!orbit.valid()) return Status::invalid_params;
+    const Vector2<Scalar> r = p - orbit.center;
+    const Scalar dist = r.norm();
+    if (!(dist > Scalar(1e-3f))) return Status::degenerate_geometry;
+    const Vector2<Scalar> u = r / dist;
+    const Scalar vg = v.norm();
+    const Scalar l1 = l1_distance(vg);
+    const Scalar dir = Scalar(orbit.direction);
+    const Scalar omega = two_pi<Scalar> / params_.period;
+    const Scalar kx = omega * omega;
+    const Scalar kv = Scalar(2) * params_.damping * omega;
+    const Scalar k = Scalar(4) * params_.damping * params_.damping;
+    // Capture: aim at the centre; eta from v to the inward radial direction.
+    const Scalar v_tan = u(0) * v(1) - u(1) * v(0);  // velocity component along the clockwise tangent
+    const Scalar v_in = -v.dot(u);                   // velocity toward the centre
+    const Scalar eta = clamp(std::atan2(v_tan, v_in), -half_pi<Scalar>, half_pi<Scalar>);
+    const Scalar a_capture = k * vg * vg / l1 * std::sin(eta);
+    // Circle: PD on the radial error plus centripetal acceleration, signed by the direction.
+    const Scalar err = dist - orbit.radius;
+    const Scalar err_rate = -v_in;
+    const Scalar pd = err * kx + err_rate * kv;
+    const Scalar vt = v_tan * dir;
+    const Scalar r_eff = std::fmax(Scalar(0.5) * orbit.radius, dist);
+    const Scalar centripetal = vg < Scalar(0.1) ? Scalar(0) : vt * vt / r_eff;
+    const Scalar a_circle = dir * (pd + centripetal);
+    const bool use_capture = err > Scalar(0) && dir * a_capture < dir * a_circle;
+    out.lateral_accel = use_capture ? a_capture : a_circle;
+    out.eta = eta;
+    out.l1_distance = l1;
+    out.cross_track = dir * (orbit.radius - dist);
+    out.orbit_captured = !use_capture;
+    return Status::ok;
+  }
+
+ private:
+  Params params_{};
+  Scalar xtrack_i_{0};
+};
+
+}  // namespace leeway
