@@ -8,11 +8,15 @@ namespace leeway::selftest {
 
 void checks_core(Runner& r);
 void checks_filter(Runner& r);
+void checks_guidance(Runner& r);
+void checks_control(Runner& r);
 
 /// Runs every layer's checks in order.
 inline void run_all(Runner& r) {
   checks_core(r);
   checks_filter(r);
+  checks_guidance(r);
+  checks_control(r);
 }
 
 }  // namespace leeway::selftest
