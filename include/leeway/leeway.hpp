@@ -4,4 +4,6 @@
 #pragma once
 
 #include "leeway/core.hpp"
+#include "leeway/control.hpp"
+#include "leeway/guidance.hpp"
 #include "leeway/filter.hpp"
