@@ -10,6 +10,7 @@ void checks_core(Runner& r);
 void checks_filter(Runner& r);
 void checks_guidance(Runner& r);
 void checks_control(Runner& r);
+void checks_sim(Runner& r);
 
 /// Runs every layer's checks in order.
 inline void run_all(Runner& r) {
@@ -17,6 +18,7 @@ inline void run_all(Runner& r) {
   checks_filter(r);
   checks_guidance(r);
   checks_control(r);
+  checks_sim(r);
 }
 
 }  // namespace leeway::selftest
