@@ -84,9 +84,10 @@ TEST_CASE("Dryden low-altitude scales follow MIL-F-8785C", "[sim][dryden]") {
 // sigma_u = sigma_v = 2.65 m/s, sigma_w = 1.54 m/s), V = 16 m/s, dt = 0.02 s (the plant rate),
 // 12000 L_u of path per seed = 5.78 M steps, stored every 5th step (1.6 m apart). The expected
 // scatter of a Gauss-Markov variance estimate is sqrt(2 L / length): 1.3% for sigma^2, 0.65%
-// for sigma, so 5% is ~8 sigma; the 1/e crossing of the autocorrelation of such a sample
-// scatters by about 2.5% of L (measured over 10 seeds in long mode: max |error| 4.1%), so 10%
-// is about 4 sigma. Seeds frozen: 1, 2 (CI); 1..10 (LEEWAY_LONG_TESTS=1). Every seed must pass.
+// for sigma, so 5% is ~8 sigma. The crossing estimate of L scatters more: measured over seeds
+// 1..10 in float and double (20 runs), rms 2.1% and max 5.1% for L_u, L_v, max 1.6% for L_w
+// (and max 1.2% for the sigmas), so 10% is about 4.5 rms. Seeds frozen: 1, 2 (CI); 1..10
+// (LEEWAY_LONG_TESTS=1). Every seed must pass.
 TEMPLATE_TEST_CASE("Dryden turbulence has the specified sigmas and correlation lengths", "[sim][dryden]", float,
                    double) {
   using S = TestType;

@@ -241,9 +241,12 @@ class FixedWing {
       const Scalar dphi = angle_diff(att.roll, st.attitude.roll) / dt;
       const Scalar dtheta = (att.pitch - st.attitude.pitch) / dt;
       const Scalar dpsi = angle_diff(att.yaw, st.attitude.yaw) / dt;
-      const Scalar sr = std::sin(att.roll), cr = std::cos(att.roll);
-      const Scalar sp = std::sin(att.pitch), cp = std::cos(att.pitch);
-      st.body_rates = Vector3<Scalar>(dphi - dpsi * sp, dtheta * cr + dpsi * sr * cp, -dtheta * sr + dpsi * cr * cp);
+      // Euler rates to body rates; the sines and cosines come from the last row of R:
+      // R(2,0) = -sin(pitch), R(2,1) = sin(roll) cos(pitch), R(2,2) = cos(roll) cos(pitch).
+      const Scalar sp = -rb(2, 0), cp = std::hypot(rb(2, 1), rb(2, 2));
+      const Scalar srcp = rb(2, 1), crcp = rb(2, 2);
+      const Scalar sr = srcp / cp, cr = crcp / cp;  // |pitch| < 90 deg: cp > 0
+      st.body_rates = Vector3<Scalar>(dphi - dpsi * sp, dtheta * cr + dpsi * srcp, -dtheta * sr + dpsi * crcp);
     } else {
       st.body_rates.setZero();
     }

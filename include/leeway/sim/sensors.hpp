@@ -19,10 +19,14 @@
 
 namespace leeway::sim {
 
-/// Seconds to microseconds, rounded.
+/// Seconds to microseconds, rounded (|seconds| < 2^31). Whole seconds and the fraction are
+/// converted through 32-bit integers: a float-to-int64 conversion pulls double-precision
+/// helpers into Cortex-M4F builds (libgcc's __aeabi_f2lz).
 template <class Scalar>
 inline TimeUs to_us(Scalar seconds) noexcept {
-  return static_cast<TimeUs>(std::llround(seconds * Scalar(1e6f)));
+  const Scalar whole = std::floor(seconds);
+  const auto frac_us = static_cast<std::int32_t>((seconds - whole) * Scalar(1e6f) + Scalar(0.5f));
+  return static_cast<TimeUs>(static_cast<std::int32_t>(whole)) * 1000000 + frac_us;
 }
 
 /// Microseconds to seconds.
