@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "leeway/sim/fixed_wing.hpp"
+#include "leeway/sim/plant.hpp"
 #include "support/no_alloc.hpp"
 
 using namespace leeway;
@@ -249,4 +250,13 @@ TEMPLATE_TEST_CASE("the Aerosonde preset trims at 25 m/s with the book's lift cu
   const double alpha = (cl - 0.28) / 3.45;
   CHECK(ac.state().airspeed == S(25));
   CHECK(ac.state().attitude.pitch == Approx(alpha).epsilon(1e-3));
+  // A default start (airspeed 0) means the preset's trim airspeed.
+  REQUIRE(ac.reset(typename FixedWing<S>::Start{}) == Status::ok);
+  CHECK(ac.state().airspeed == S(25));
+  sim::Plant<S> plant;
+  typename sim::Plant<S>::Params pp;
+  pp.aircraft = FixedWing<S>::Params::aerosonde();
+  REQUIRE(plant.configure(pp) == Status::ok);
+  REQUIRE(plant.reset({}, 1u) == Status::ok);
+  CHECK(plant.truth().airspeed == S(25));
 }

@@ -146,3 +146,53 @@ TEMPLATE_TEST_CASE("plant rejects bad steps and params with nothing changed", "[
   REQUIRE(plant.step(command_at<S>(100), S(0.02f)) == Status::ok);
   CHECK(plant.truth().position == twin.truth().position);
 }
+
+TEMPLATE_TEST_CASE("turbulence appears in the airspeed through the gust response lag", "[sim][plant]", float, double) {
+  using S = TestType;
+  // Straight flight at 16 m/s, 100 ft above ground, moderate turbulence (sigma_u = 2.648 m/s,
+  // L_u = 154 m, T_u = L_u / V = 9.62 s). With the inertial velocity following the wind
+  // through a lag tau, the true airspeed changes by -(u - u_lagged) to first order; for a
+  // first-order Gauss-Markov u that residual has variance sigma_u^2 tau / (tau + T_u):
+  // tau = 0.45 s gives 0.560 m/s. 400 T_u of flight (192400 steps, ~8500 independent lag
+  // times: sample scatter ~1%); the discrete lag adds O(dt / tau) = 4% to the variance and the
+  // lateral and vertical gusts (and the altitude hold's climb) a second-order ~1%: checked
+  // within 10%. Seed 5.
+  // With tau = 0 the ground velocity follows the wind at once: airspeed exactly 16, sideslip 0.
+  for (const S tau : {S(0.45f), S(0)}) {
+    typename Plant<S>::Params p;
+    p.aircraft.gust_response_time = tau;
+    p.wind.turbulence = sim::DrydenTurbulence<S>::Params::of(sim::Turbulence::moderate);
+    p.sensors = decltype(p.sensors)::ideal();
+    Plant<S> plant;
+    REQUIRE(plant.configure(p) == Status::ok);
+    typename Plant<S>::Start start;
+    start.position = Vector3<S>(S(0), S(0), S(-30.48f));
+    REQUIRE(plant.reset(start, 5u) == Status::ok);
+    const int n = 192400;
+    double s1 = 0, s2 = 0, cross = 0, max_beta = 0;
+    bool ok = true;
+    for (int i = 0; i < n; ++i) {
+      // Hold 100 ft against the vertical gusts (left alone, the aircraft drifts with the air
+      // by hundreds of metres over the run, and L_u and sigma_u change with altitude).
+      const S climb = S(0.5f) * (S(30.48f) + plant.truth().position(2));
+      ok &= plant.step({S(0), climb, S(16)}, S(0.02f)) == Status::ok;
+      const double dv = double(plant.truth().airspeed) - 16.0;
+      s1 += dv;
+      s2 += dv * dv;
+      cross += dv * double(plant.wind().gust(0));  // u is north on course 000
+      max_beta = std::fmax(max_beta, std::abs(double(plant.truth().sideslip)));
+    }
+    REQUIRE(ok);
+    const double sd = std::sqrt(s2 / n - (s1 / n) * (s1 / n));
+    INFO("tau " << tau << " airspeed sd " << sd << " max |sideslip| " << max_beta);
+    if (tau > S(0)) {
+      CHECK(sd == Approx(2.6481 * std::sqrt(0.45 / (0.45 + 153.98 / 16))).epsilon(0.10));
+      CHECK(cross < 0);  // a gust from behind lowers the airspeed
+      CHECK(max_beta > 0.01);
+      CHECK(max_beta < 0.35);  // "small": below 20 deg even in moderate turbulence
+    } else {
+      CHECK(sd == 0.0);
+      CHECK(max_beta == 0.0);
+    }
+  }
+}

@@ -119,11 +119,15 @@ class FixedWing {
   struct Start {
     Vector3<Scalar> position{Vector3<Scalar>::Zero()};  ///< NED [m]
     Scalar heading{0};                                  ///< air course [rad]
-    Scalar airspeed{16};                                ///< [m/s], within the airspeed limits
+    Scalar airspeed{0};                                 ///< [m/s], within the limits; 0 = trim airspeed
     Vector3<Scalar> wind{Vector3<Scalar>::Zero()};      ///< wind at the start, NED [m/s]
   };
 
-  FixedWing() noexcept { apply_start(Start{}); }
+  FixedWing() noexcept {
+    Start s;
+    s.airspeed = params_.trim_airspeed;
+    apply_start(s);
+  }
 
   /// Sets the model constants (invalid_params leaves everything as it was) and restarts at the
   /// default start.
@@ -141,9 +145,11 @@ class FixedWing {
   /// outside the limits.
   [[nodiscard]] Status reset(const Start& s) noexcept {
     if (!all_finite(s.position, s.heading, s.airspeed, s.wind)) return Status::rejected_non_finite;
-    if (!(s.airspeed >= params_.airspeed_min && s.airspeed <= params_.airspeed_max))
+    Start st = s;
+    if (st.airspeed == Scalar(0)) st.airspeed = clamp(params_.trim_airspeed, params_.airspeed_min, params_.airspeed_max);
+    if (!(st.airspeed >= params_.airspeed_min && st.airspeed <= params_.airspeed_max))
       return Status::rejected_out_of_range;
-    apply_start(s);
+    apply_start(st);
     return Status::ok;
   }
 
