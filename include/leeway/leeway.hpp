@@ -7,3 +7,4 @@
 #include "leeway/control.hpp"
 #include "leeway/guidance.hpp"
 #include "leeway/filter.hpp"
+#include "leeway/optim.hpp"

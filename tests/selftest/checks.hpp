@@ -7,6 +7,7 @@
 namespace leeway::selftest {
 
 void checks_core(Runner& r);
+void checks_optim(Runner& r);
 void checks_filter(Runner& r);
 void checks_guidance(Runner& r);
 void checks_control(Runner& r);
@@ -15,6 +16,7 @@ void checks_sim(Runner& r);
 /// Runs every layer's checks in order.
 inline void run_all(Runner& r) {
   checks_core(r);
+  checks_optim(r);
   checks_filter(r);
   checks_guidance(r);
   checks_control(r);
