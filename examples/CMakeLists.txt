@@ -9,12 +9,11 @@ foreach(src IN LISTS example_sources)
   target_link_libraries(${name} PRIVATE leeway::dev leeway_loop CLI11::CLI11)
 endforeach()
 
-# The demo run by `cmake --workflow --preset demo`. Until the simulated aircraft and the
-# fixed-wing loop exist, it prints the crab table of a survey aircraft in wind.
+# The demo run by `cmake --workflow --preset demo`: the gentle survey flown with every wind
+# source and guidance law over 10 seeds; table on the terminal, plots and logs in the build tree.
 set(LEEWAY_DEMO_OUT "${PROJECT_BINARY_DIR}/demo" CACHE PATH "where the demo writes its outputs")
 add_custom_target(run_demo
-  COMMAND ${CMAKE_COMMAND} -E make_directory "${LEEWAY_DEMO_OUT}"
-  COMMAND crab_table --airspeed 16 --wind-speed 5 --wind-from 240 --out "${LEEWAY_DEMO_OUT}/crab_table.csv"
-  DEPENDS crab_table
+  COMMAND fixed_wing_loop --scenario gentle --runs 10 --out "${LEEWAY_DEMO_OUT}"
+  DEPENDS fixed_wing_loop
   USES_TERMINAL
   VERBATIM)

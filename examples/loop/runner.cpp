@@ -1,0 +1,179 @@
+#include "runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace leeway::loop {
+namespace {
+
+ErrorStats stats(std::vector<double> v) {
+  ErrorStats s;
+  s.samples = v.size();
+  if (v.empty()) return s;
+  double sa = 0, s2 = 0;
+  for (double& x : v) {
+    x = std::abs(x);
+    sa += x;
+    s2 += x * x;
+  }
+  std::sort(v.begin(), v.end());
+  s.mean_abs = sa / static_cast<double>(v.size());
+  s.rms = std::sqrt(s2 / static_cast<double>(v.size()));
+  s.p95 = v[static_cast<std::size_t>(0.95 * static_cast<double>(v.size() - 1))];
+  s.max = v.back();
+  return s;
+}
+
+// Signed cross-track of a point from a mission segment (lines: positive right of track).
+double segment_cross_track(const SurveySegment<double>& seg, const Vector2<double>& p) {
+  PathPoint<double> pp;
+  const Status st = seg.kind == SurveySegment<double>::Kind::line ? seg.line.evaluate(p, pp)
+                                                                   : seg.arc.orbit.evaluate_local(p, pp);
+  return st == Status::ok ? pp.cross_track : 0.0;
+}
+
+}  // namespace
+
+GuidanceLaw parse_guidance(const std::string& s) {
+  for (GuidanceLaw g : all_guidance_laws()) {
+    if (s == to_string(g)) return g;
+  }
+  if (s == "vf") return GuidanceLaw::vector_field;
+  throw std::invalid_argument("unknown guidance law '" + s + "'");
+}
+
+WindSource parse_wind_source(const std::string& s) {
+  for (WindSource w : all_wind_sources()) {
+    if (s == to_string(w)) return w;
+  }
+  throw std::invalid_argument("unknown wind source '" + s + "'");
+}
+
+const std::vector<GuidanceLaw>& all_guidance_laws() {
+  static const std::vector<GuidanceLaw> v{GuidanceLaw::l1, GuidanceLaw::vector_field};
+  return v;
+}
+
+const std::vector<WindSource>& all_wind_sources() {
+  static const std::vector<WindSource> v{WindSource::none, WindSource::triangle, WindSource::oracle};
+  return v;
+}
+
+RunResult run(const RunConfig& cfg, std::vector<LogRow>* log) { return run(make_scenario(cfg.scenario), cfg, log); }
+
+RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log) {
+  SimPlant plant;
+  if (plant.configure(sc.plant) != Status::ok) throw std::logic_error("scenario " + sc.name + ": invalid plant");
+
+  // Start 150 m before the first line, on its extension, heading along it.
+  const SurveySegment<double>& first = sc.mission.segments[0];
+  const Vector2<double> dir = (first.end() - first.start()).normalized();
+  SimPlant::Start start;
+  start.position << first.start() - 150.0 * dir, -sc.altitude;
+  start.heading = std::atan2(dir(1), dir(0));
+  start.airspeed = sc.airspeed;
+  if (plant.reset(start, cfg.seed) != Status::ok) throw std::logic_error("scenario " + sc.name + ": bad start");
+
+  LoopAutopilot::Params ap_params;
+  ap_params.guidance = cfg.guidance;
+  ap_params.wind_source = cfg.wind;
+  ap_params.cruise_airspeed = sc.airspeed;
+  ap_params.altitude = sc.altitude;
+  ap_params.heading.roll.roll_limit = sc.plant.aircraft.roll_limit;
+  ap_params.roll.roll_limit = sc.plant.aircraft.roll_limit;
+  LoopAutopilot ap;
+  if (ap.set_params(ap_params) != Status::ok) throw std::logic_error("invalid autopilot parameters");
+  if (ap.set_mission(sc.mission) != Status::ok) throw std::logic_error("scenario " + sc.name + ": empty mission");
+
+  const double plant_dt = 0.02, ap_dt = 0.1;
+  const int substeps = static_cast<int>(std::lround(ap_dt / plant_dt));
+  sim::FixedWingCommand<double> cmd{0.0, 0.0, sc.airspeed};
+  std::vector<double> xt_true, xt_own, alt_err, wind_err;
+  RunResult r;
+  int last_segment = 0;
+  bool gnss_fresh = true;
+  double since_switch = 0;
+  const auto steps = static_cast<long>(sc.duration / ap_dt);
+  for (long k = 0; k < steps; ++k) {
+    // Autopilot step on the current readings.
+    const auto& rd = plant.readings();
+    const auto& truth = plant.truth();
+    LoopAutopilot::Readings in;
+    in.attitude = rd.attitude.attitude;
+    in.body_rates = rd.attitude.body_rates;
+    in.attitude_valid = rd.attitude.valid;
+    in.gnss_position = rd.gnss.position;
+    in.gnss_velocity = rd.gnss.velocity;
+    in.gnss_valid = rd.gnss.valid;
+    in.gnss_fresh = gnss_fresh;
+    in.gnss_age = std::max(0.0, plant.time() - sim::to_seconds<double>(rd.gnss.time_of_validity));
+    in.airspeed = sc.has_pitot ? rd.airspeed.true_airspeed : 0.0;
+    in.airspeed_valid = sc.has_pitot && rd.airspeed.valid;
+    in.baro_altitude = rd.baro.altitude;
+    in.baro_valid = rd.baro.valid;
+    in.oracle_wind = plant.wind().total;
+    LoopAutopilot::Output out;
+    const Status st = ap.step(in, ap_dt, out);
+    if (st == Status::ok) {
+      cmd.roll = out.roll;
+      cmd.climb_rate = out.climb_rate;
+      cmd.airspeed = out.airspeed;
+    } else if (st != Status::not_initialized) {
+      ++r.autopilot_rejections;
+    }
+    // Plant steps until the next autopilot step.
+    gnss_fresh = false;
+    for (int i = 0; i < substeps; ++i) {
+      const Vector3<double> p0 = plant.truth().position;
+      if (plant.step(cmd, plant_dt) != Status::ok) {
+        r.all_finite = false;
+        break;
+      }
+      r.distance += (plant.truth().position - p0).head<2>().norm();
+      gnss_fresh = gnss_fresh || plant.readings().gnss.fresh;
+    }
+    r.time = static_cast<double>(k + 1) * ap_dt;
+    if (st != Status::ok) continue;
+
+    // Scores on the state after the step.
+    const auto& t2 = plant.truth();
+    const Vector2<double> p_true = t2.position.head<2>();
+    const SurveySegment<double>& seg = sc.mission.segments[out.segment];
+    if (out.segment != last_segment) {
+      last_segment = out.segment;
+      since_switch = 0;
+    }
+    since_switch += ap_dt;
+    const double xtrue = segment_cross_track(seg, p_true);
+    const double xown = segment_cross_track(seg, out.position);
+    const bool on_leg = seg.imaging && since_switch > sc.settle_time && !out.finished;
+    if (on_leg) {
+      xt_true.push_back(xtrue);
+      xt_own.push_back(xown);
+    }
+    if (r.time > 30) {
+      alt_err.push_back(-t2.position(2) - sc.altitude);
+      wind_err.push_back((out.wind.head<2>() - plant.wind().total.head<2>()).norm());
+    }
+    if (!all_finite(t2.position, out.wind, out.roll, out.climb_rate, out.airspeed, out.position)) r.all_finite = false;
+    (void)truth;
+    if (log != nullptr) {
+      const auto& w = plant.wind().total;
+      log->push_back(LogRow{r.time, p_true(0), p_true(1), -t2.position(2), out.position(0), out.position(1), xtrue, xown,
+                            out.roll, out.airspeed, out.wind(0), out.wind(1), out.wind(2), w(0), w(1), w(2),
+                            out.segment, seg.imaging ? 1 : 0});
+    }
+    if (out.finished) {
+      r.finished = true;
+      break;
+    }
+  }
+  r.cross_track_true = stats(xt_true);
+  r.cross_track_own = stats(xt_own);
+  r.altitude = stats(alt_err);
+  r.wind_error = stats(wind_err);
+  return r;
+}
+
+}  // namespace leeway::loop

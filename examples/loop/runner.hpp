@@ -1,0 +1,69 @@
+// The closed loop: the plant (aircraft, wind, sensors at their rates, 50 Hz) flown by the
+// autopilot step (10 Hz) with one guidance law and one wind source, for a scenario and a seed;
+// scored on the straight survey lines. Same seed, same numbers, bit for bit.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "leeway/autopilot/autopilot.hpp"
+#include "scenario.hpp"
+
+namespace leeway::loop {
+
+using LoopAutopilot = Autopilot<double, kMaxSegments>;
+
+/// The baseline of the paper's claim: what stock PX4 flies (an air-data wind estimator on the
+/// same guidance law).
+constexpr WindSource kBaselineWindSource = WindSource::triangle;
+
+/// One run to make.
+struct RunConfig {
+  std::string scenario = "gentle";
+  GuidanceLaw guidance = GuidanceLaw::vector_field;
+  WindSource wind = WindSource::triangle;
+  std::uint64_t seed = 1;
+};
+
+/// Statistics of one error signal.
+struct ErrorStats {
+  double mean_abs = 0, rms = 0, p95 = 0, max = 0;
+  std::size_t samples = 0;
+};
+
+/// What a run measured. Leg metrics: survey lines only, excluding the scenario's settle time
+/// after each switch; sampled at 10 Hz.
+struct RunResult {
+  ErrorStats cross_track_true;  ///< against the TRUE position: the physical deviation
+  ErrorStats cross_track_own;   ///< against the autopilot's own position: what a flight log shows
+  ErrorStats altitude;          ///< true altitude - mission altitude, whole flight after 30 s
+  ErrorStats wind_error;        ///< |published - true wind| (horizontal, gusts included), whole flight after 30 s
+  double distance = 0;          ///< flown over ground [m]
+  double time = 0;              ///< flight time [s]
+  bool finished = false;        ///< the mission was completed within the time cap
+  bool all_finite = true;       ///< no non-finite value anywhere in the run
+  int autopilot_rejections = 0; ///< steps the autopilot rejected (must be 0)
+};
+
+/// One sample of a run log (10 Hz).
+struct LogRow {
+  double t, north, east, alt, own_north, own_east, xtrack_true, xtrack_own, roll_cmd, airspeed_cmd;
+  double wind_n, wind_e, wind_d, true_wind_n, true_wind_e, true_wind_d;
+  int segment, imaging;
+};
+
+/// Runs one flight of the named scenario; `log` (optional) receives a row per autopilot step.
+RunResult run(const RunConfig& cfg, std::vector<LogRow>* log = nullptr);
+/// Runs one flight of a scenario built (or modified) by the caller; cfg.scenario is ignored.
+RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log = nullptr);
+
+/// Parses "l1", "vector_field"/"vf" ...; throws std::invalid_argument naming the value.
+GuidanceLaw parse_guidance(const std::string& s);
+/// Parses a wind source name; throws std::invalid_argument naming the value.
+WindSource parse_wind_source(const std::string& s);
+/// All guidance laws and all wind sources, in table order.
+const std::vector<GuidanceLaw>& all_guidance_laws();
+const std::vector<WindSource>& all_wind_sources();
+
+}  // namespace leeway::loop

@@ -1,0 +1,316 @@
+// The 10 Hz autopilot step: composes the layers the way the paper's PX4 module sits in PX4
+// (section 5.2): reads attitude, GNSS position and velocity, validated airspeed and the active
+// segment of the mission (the previous / current / next waypoint triplet); runs the chosen
+// wind source; runs the position filter that fuses GNSS with air velocity + published wind;
+// runs the chosen guidance law and the heading and altitude holds; returns roll, climb-rate
+// and airspeed commands, the published wind and diagnostics. Allocation-free, float or double.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "leeway/autopilot/position_filter.hpp"
+#include "leeway/control/altitude_hold.hpp"
+#include "leeway/control/heading_hold.hpp"
+#include "leeway/control/roll_setpoint.hpp"
+#include "leeway/core/angles.hpp"
+#include "leeway/core/rotation.hpp"
+#include "leeway/core/scalar.hpp"
+#include "leeway/core/status.hpp"
+#include "leeway/core/velocity_triangle.hpp"
+#include "leeway/guidance/l1_guidance.hpp"
+#include "leeway/guidance/path.hpp"
+#include "leeway/guidance/survey.hpp"
+#include "leeway/guidance/vector_field.hpp"
+
+namespace leeway {
+
+/// The guidance law that turns the mission into a lateral command.
+enum class GuidanceLaw : std::uint8_t {
+  l1,            ///< L1 on ground velocity (needs no wind)
+  vector_field,  ///< course field + course-to-heading through the wind triangle
+};
+
+/// Where the published wind estimate comes from.
+enum class WindSource : std::uint8_t {
+  none,      ///< zero wind
+  triangle,  ///< 2-D triangle (GNSS velocity - airspeed along heading), low-passed
+  oracle,    ///< the true wind, handed in by the simulation: the bound on any estimate
+};
+
+/// Name of a guidance law ("l1", ...).
+constexpr const char* to_string(GuidanceLaw g) noexcept {
+  switch (g) {
+    case GuidanceLaw::l1: return "l1";
+    case GuidanceLaw::vector_field: return "vector_field";
+  }
+  return "unknown";
+}
+
+/// Name of a wind source ("none", ...).
+constexpr const char* to_string(WindSource w) noexcept {
+  switch (w) {
+    case WindSource::none: return "none";
+    case WindSource::triangle: return "triangle";
+    case WindSource::oracle: return "oracle";
+  }
+  return "unknown";
+}
+
+/// What the autopilot reads each step (the PX4 topics of the paper's module).
+template <class Scalar>
+struct AutopilotReadings {
+  Euler<Scalar> attitude{};                             ///< vehicle_attitude [rad]
+  Vector3<Scalar> body_rates{Vector3<Scalar>::Zero()};  ///< [rad/s], FRD
+  bool attitude_valid{false};
+  Vector3<Scalar> gnss_position{Vector3<Scalar>::Zero()};  ///< vehicle_gps_position, local NED [m]
+  Vector3<Scalar> gnss_velocity{Vector3<Scalar>::Zero()};  ///< NED [m/s]
+  bool gnss_valid{false};  ///< a fix is available
+  bool gnss_fresh{false};  ///< a new fix arrived since the last step
+  Scalar gnss_age{0};      ///< time since the fix was valid (receiver latency + hold) [s], >= 0
+  Scalar airspeed{0};      ///< airspeed_validated, true airspeed [m/s]
+  bool airspeed_valid{false};
+  Scalar baro_altitude{0};  ///< altitude up [m]
+  bool baro_valid{false};
+  Vector3<Scalar> oracle_wind{Vector3<Scalar>::Zero()};  ///< true wind (WindSource::oracle only) [m/s]
+};
+
+/// What the autopilot commands and publishes each step.
+template <class Scalar>
+struct AutopilotOutput {
+  Scalar roll{0};        ///< roll setpoint [rad]
+  Scalar climb_rate{0};  ///< air-relative climb-rate setpoint [m/s]
+  Scalar airspeed{0};    ///< airspeed setpoint [m/s]
+  Vector3<Scalar> wind{Vector3<Scalar>::Zero()};  ///< published wind estimate (toward), NED [m/s]
+  Vector2<Scalar> position{Vector2<Scalar>::Zero()};  ///< the autopilot's own position (north, east) [m]
+  Vector2<Scalar> velocity{Vector2<Scalar>::Zero()};  ///< its ground velocity estimate [m/s]
+  Scalar cross_track{0};   ///< from its own position to the active segment [m], positive right
+  Scalar course_command{0};  ///< course the guidance wants [rad] (L1: current course + turn)
+  int segment{0};          ///< active mission segment
+  bool imaging{false};     ///< the active segment is a survey line
+  Scalar time_in_segment{0};  ///< since the last switch [s]
+  bool finished{false};    ///< the last segment has been flown
+  Status wind_status{Status::not_initialized};      ///< the wind source's last status
+  Status position_status{Status::not_initialized};  ///< the position filter's last GNSS status
+  Status guidance_status{Status::not_initialized};  ///< the guidance law's last status
+};
+
+/// The autopilot step over a mission of up to MaxSegments lines and arcs.
+template <class Scalar, int MaxSegments = 64>
+class Autopilot {
+ public:
+  using Readings = AutopilotReadings<Scalar>;
+  using Output = AutopilotOutput<Scalar>;
+  using Plan = SurveyPlan<Scalar, MaxSegments>;
+
+  struct Params {
+    GuidanceLaw guidance{GuidanceLaw::vector_field};
+    WindSource wind_source{WindSource::triangle};
+    Scalar cruise_airspeed{16};       ///< airspeed setpoint [m/s]
+    Scalar altitude{100};             ///< mission altitude, up [m]
+    Scalar triangle_time_constant{10};  ///< low-pass of the triangle wind source [s]
+    Scalar min_airspeed{5};           ///< airspeed below this is not trusted for wind [m/s]
+    Scalar max_dt{Scalar(0.5)};       ///< longest accepted step [s]
+    typename L1Guidance<Scalar>::Params l1{};
+    typename VectorFieldGuidance<Scalar>::Params vector_field{};
+    typename HeadingHold<Scalar>::Params heading{};
+    typename RollSetpoint<Scalar>::Params roll{};  ///< L1's lateral-acceleration -> roll stage
+    typename AltitudeHold<Scalar>::Params altitude_hold{};
+    typename PositionFilter<Scalar>::Params position{};
+    bool valid() const noexcept {
+      return all_finite(cruise_airspeed, altitude, triangle_time_constant, min_airspeed, max_dt) &&
+             cruise_airspeed > Scalar(0) && triangle_time_constant > Scalar(0) && min_airspeed >= Scalar(0) &&
+             max_dt > Scalar(0) && l1.valid() && vector_field.valid() && heading.valid() && roll.valid() &&
+             altitude_hold.valid() && position.valid();
+    }
+  };
+
+  /// Sets all parameters; invalid_params leaves everything as it was (every block's Params is
+  /// checked by valid() first, so the blocks accept theirs).
+  [[nodiscard]] Status set_params(const Params& p) noexcept {
+    if (!p.valid()) return Status::invalid_params;
+    (void)l1_.set_params(p.l1);
+    (void)vf_.set_params(p.vector_field);
+    (void)heading_.set_params(p.heading);
+    (void)roll_.set_params(p.roll);
+    (void)alt_.set_params(p.altitude_hold);
+    (void)position_.set_params(p.position);
+    params_ = p;
+    return Status::ok;
+  }
+  const Params& params() const noexcept { return params_; }
+
+  /// Loads a mission (degenerate_geometry for an empty one) and restarts at its first segment.
+  [[nodiscard]] Status set_mission(const Plan& plan) noexcept {
+    if (plan.count <= 0) return Status::degenerate_geometry;
+    plan_ = plan;
+    segment_ = 0;
+    time_in_segment_ = Scalar(0);
+    finished_ = false;
+    l1_.reset();
+    return Status::ok;
+  }
+
+  /// The active segment.
+  const SurveySegment<Scalar>& segment() const noexcept { return plan_.segments[segment_]; }
+  const PositionFilter<Scalar>& position_filter() const noexcept { return position_; }
+
+  /// One step of dt seconds. Rejects non-finite readings, a bad dt and a step before any
+  /// mission, with nothing changed. Missing sensors are not errors: no GNSS dead-reckons,
+  /// no airspeed flies the airspeed setpoint as airspeed.
+  [[nodiscard]] Status step(const Readings& in, Scalar dt, Output& out) noexcept {
+    if (!all_finite(dt)) return Status::rejected_non_finite;
+    if (!(dt > Scalar(0)) || dt > params_.max_dt) return Status::rejected_bad_dt;
+    if (plan_.count <= 0) return Status::not_initialized;
+    if (!all_finite(in.attitude.roll, in.attitude.pitch, in.attitude.yaw, in.body_rates, in.gnss_position,
+                    in.gnss_velocity, in.gnss_age, in.airspeed, in.baro_altitude, in.oracle_wind))
+      return Status::rejected_non_finite;
+
+    const Scalar heading = in.attitude.yaw;
+    const bool have_airspeed = in.airspeed_valid && in.airspeed > params_.min_airspeed;
+    const Scalar airspeed = have_airspeed ? in.airspeed : params_.cruise_airspeed;
+    const Scalar horizontal_airspeed = airspeed * std::cos(in.attitude.pitch);
+
+    // 1. Wind source.
+    out.wind_status = update_wind(in, heading, have_airspeed, horizontal_airspeed, dt);
+    out.wind = wind_;
+
+    // 2. Position filter: predict on air velocity + wind, correct with GNSS.
+    const Vector2<Scalar> air = air_velocity(heading, horizontal_airspeed);
+    const Vector2<Scalar> model_velocity = air + wind_.template head<2>();
+    (void)position_.set_model_velocity(model_velocity);  // finite: readings and wind checked
+    if (position_.initialized()) (void)position_.predict(dt);
+    if (in.gnss_valid && in.gnss_fresh) {
+      // The fix describes where the aircraft was gnss_age ago: carry it forward to now with the
+      // fix's own velocity (PX4's EKF2 fuses on a delayed horizon instead; at a few hundred ms
+      // the two agree to centimetres on these paths).
+      const Scalar age = clamp(in.gnss_age, Scalar(0), Scalar(1));
+      const Vector2<Scalar> vg = in.gnss_velocity.template head<2>();
+      out.position_status = position_.update_gnss(Vector2<Scalar>(in.gnss_position.template head<2>() + age * vg), vg);
+    }
+    if (!position_.initialized()) {
+      out.position_status = Status::not_initialized;
+      return Status::not_initialized;  // nothing to guide on before the first fix
+    }
+    const Vector2<Scalar> p = position_.position();
+    const Vector2<Scalar> v = position_.velocity();
+
+    // 3. Mission progress.
+    advance_segment(p, dt);
+
+    // 4. Guidance and holds.
+    Scalar roll = roll_command_;
+    out.guidance_status = guide(p, v, heading, horizontal_airspeed, dt, roll, out);
+    if (out.guidance_status == Status::ok) roll_command_ = roll;
+    const Scalar altitude = in.baro_valid ? in.baro_altitude : -in.gnss_position(2);
+    AltitudeHoldOutput<Scalar> ah;
+    if (alt_.update(params_.altitude, altitude, Scalar(0), wind_(2), ah) == Status::ok) climb_command_ = ah.climb_rate_air;
+
+    out.roll = roll_command_;
+    out.climb_rate = climb_command_;
+    out.airspeed = params_.cruise_airspeed;
+    out.position = p;
+    out.velocity = v;
+    out.segment = segment_;
+    out.imaging = plan_.segments[segment_].imaging;
+    out.time_in_segment = time_in_segment_;
+    out.finished = finished_;
+    return Status::ok;
+  }
+
+ private:
+  Status update_wind(const Readings& in, Scalar heading, bool have_airspeed, Scalar horizontal_airspeed,
+                     Scalar dt) noexcept {
+    switch (params_.wind_source) {
+      case WindSource::none:
+        wind_.setZero();
+        return Status::ok;
+      case WindSource::oracle:
+        wind_ = in.oracle_wind;
+        return Status::ok;
+      case WindSource::triangle: {
+        if (!have_airspeed || !in.attitude_valid) return Status::not_observable;
+        if (!in.gnss_valid || !in.gnss_fresh) return Status::not_observable;
+        const Vector2<Scalar> raw = wind_from_triangle(Vector2<Scalar>(in.gnss_velocity.template head<2>()),
+                                                       heading, horizontal_airspeed);
+        if (!triangle_started_) {
+          wind_.template head<2>() = raw;
+          triangle_started_ = true;
+        } else {
+          const Scalar k = dt / (params_.triangle_time_constant + dt);
+          wind_.template head<2>() += k * (raw - wind_.template head<2>());
+        }
+        wind_(2) = Scalar(0);
+        return Status::ok;
+      }
+    }
+    return Status::invalid_params;
+  }
+
+  // Switches to the next segment once the active one has been flown past its end.
+  void advance_segment(const Vector2<Scalar>& p, Scalar dt) noexcept {
+    time_in_segment_ += dt;
+    if (finished_) return;
+    const SurveySegment<Scalar>& s = plan_.segments[segment_];
+    bool done = false;
+    if (s.kind == SurveySegment<Scalar>::Kind::line) {
+      PathPoint<Scalar> pp;
+      if (s.line.evaluate(p, pp) == Status::ok) done = pp.along_track >= (s.line.b - s.line.a).norm();
+    } else {
+      const Vector2<Scalar> r = p - s.arc.orbit.center;
+      const Scalar bearing = std::atan2(r(1), r(0));
+      const Scalar swept = wrap_two_pi(Scalar(s.arc.orbit.direction) * (bearing - s.arc.start_angle));
+      // A small negative progress right after the switch wraps to nearly 2 pi: not done.
+      done = swept >= s.arc.sweep && swept < s.arc.sweep + Scalar(0.5) * (two_pi<Scalar> - s.arc.sweep);
+    }
+    if (!done) return;
+    if (segment_ + 1 < plan_.count) {
+      ++segment_;
+      time_in_segment_ = Scalar(0);
+      l1_.reset();
+    } else {
+      finished_ = true;
+    }
+  }
+
+  Status guide(const Vector2<Scalar>& p, const Vector2<Scalar>& v, Scalar heading, Scalar horizontal_airspeed,
+               Scalar dt, Scalar& roll, Output& out) noexcept {
+    const SurveySegment<Scalar>& s = plan_.segments[segment_];
+    const bool line = s.kind == SurveySegment<Scalar>::Kind::line;
+    const Vector2<Scalar> wind2 = wind_.template head<2>();
+    if (params_.guidance == GuidanceLaw::l1) {
+      L1Output<Scalar> o;
+      const Status st = line ? l1_.update_line(p, v, s.line, dt, o) : l1_.update_orbit(p, v, s.arc.orbit, dt, o);
+      if (st != Status::ok) return st;
+      out.cross_track = o.cross_track;
+      const Scalar vg = v.norm();
+      out.course_command = course_of(v) + (vg > Scalar(1) ? o.lateral_accel / vg * dt : Scalar(0));
+      return roll_.from_lateral_accel(o.lateral_accel, dt, roll);
+    }
+    VectorFieldOutput<Scalar> o;
+    const Status st = line ? vf_.update_line(p, v, s.line, horizontal_airspeed, wind2, o)
+                           : vf_.update_orbit(p, v, s.arc.orbit, horizontal_airspeed, wind2, o);
+    if (st != Status::ok) return st;
+    out.cross_track = o.cross_track;
+    out.course_command = o.course_command;
+    return heading_.update(o.heading_command, heading, horizontal_airspeed, o.heading_rate, dt, roll);
+  }
+
+  Params params_{};
+  Plan plan_{};
+  int segment_{0};
+  Scalar time_in_segment_{0};
+  bool finished_{false};
+  L1Guidance<Scalar> l1_{};
+  VectorFieldGuidance<Scalar> vf_{};
+  HeadingHold<Scalar> heading_{};
+  RollSetpoint<Scalar> roll_{};
+  AltitudeHold<Scalar> alt_{};
+  PositionFilter<Scalar> position_{};
+  Vector3<Scalar> wind_{Vector3<Scalar>::Zero()};
+  bool triangle_started_{false};
+  Scalar roll_command_{0};
+  Scalar climb_command_{0};
+};
+
+}  // namespace leeway

@@ -1,0 +1,97 @@
+// The autopilot step: input checks leave it untouched, it guides only once it has a fix, and
+// it follows a line with each guidance law on ideal data (float and double, no allocation).
+#include <cmath>
+#include <limits>
+
+#include <catch2/catch.hpp>
+
+#include "leeway/autopilot/autopilot.hpp"
+#include "support/no_alloc.hpp"
+
+using namespace leeway;
+
+namespace {
+template <class S>
+SurveyPlan<S, 8> one_line() {
+  SurveyPlan<S, 8> plan;
+  plan.count = 1;
+  plan.line_count = 1;
+  plan.segments[0].kind = SurveySegment<S>::Kind::line;
+  plan.segments[0].imaging = true;
+  plan.segments[0].line.a = Vector2<S>(S(0), S(0));
+  plan.segments[0].line.b = Vector2<S>(S(2000), S(0));
+  return plan;
+}
+}  // namespace
+
+TEMPLATE_TEST_CASE("autopilot step: bad input is rejected with nothing changed", "[autopilot]", float, double) {
+  using S = TestType;
+  Autopilot<S, 8> ap;
+  AutopilotReadings<S> in;
+  AutopilotOutput<S> out;
+  out.roll = S(0.123);
+  CHECK(ap.step(in, S(0.1), out) == Status::not_initialized);  // no mission
+  REQUIRE(ap.set_mission(one_line<S>()) == Status::ok);
+  CHECK(ap.set_mission(SurveyPlan<S, 8>{}) == Status::degenerate_geometry);
+  CHECK(ap.step(in, S(0), out) == Status::rejected_bad_dt);
+  CHECK(ap.step(in, S(-0.1), out) == Status::rejected_bad_dt);
+  CHECK(ap.step(in, S(100), out) == Status::rejected_bad_dt);
+  in.airspeed = std::numeric_limits<S>::quiet_NaN();
+  CHECK(ap.step(in, S(0.1), out) == Status::rejected_non_finite);
+  in.airspeed = S(16);
+  in.attitude.yaw = std::numeric_limits<S>::infinity();
+  CHECK(ap.step(in, S(0.1), out) == Status::rejected_non_finite);
+  CHECK(out.roll == S(0.123));
+  typename Autopilot<S, 8>::Params bad;
+  bad.cruise_airspeed = S(0);
+  CHECK(ap.set_params(bad) == Status::invalid_params);
+}
+
+TEMPLATE_TEST_CASE("autopilot step: on a line in crosswind with ideal data, each law converges", "[autopilot]", float,
+                   double) {
+  using S = TestType;
+  // A point-mass coordinated-turn aircraft with a 0.5 s roll lag, 16 m/s, starting 50 m right
+  // of a line to the north, in a 5 m/s wind toward the east; ideal sensors, the oracle wind.
+  for (GuidanceLaw law : {GuidanceLaw::l1, GuidanceLaw::vector_field}) {
+    Autopilot<S, 8> ap;
+    typename Autopilot<S, 8>::Params p;
+    p.guidance = law;
+    p.wind_source = WindSource::oracle;
+    REQUIRE(ap.set_params(p) == Status::ok);
+    REQUIRE(ap.set_mission(one_line<S>()) == Status::ok);
+    const Vector2<S> wind(S(0), S(5));
+    Vector2<S> pos(S(0), S(50));
+    S heading = S(0), roll = S(0);
+    AutopilotOutput<S> out;
+    S worst_late = S(0);
+    REQUIRE_NO_ALLOCATION({
+      for (int k = 0; k < 900; ++k) {
+        AutopilotReadings<S> in;
+        in.attitude = Euler<S>{roll, S(0), heading};
+        in.attitude_valid = true;
+        const Vector2<S> vg = ground_velocity(heading, S(16), wind);
+        in.gnss_position << pos, S(-100);
+        in.gnss_velocity << vg, S(0);
+        in.gnss_valid = in.gnss_fresh = true;
+        in.airspeed = S(16);
+        in.airspeed_valid = true;
+        in.baro_altitude = S(100);
+        in.baro_valid = true;
+        in.oracle_wind << wind, S(0);
+        REQUIRE(ap.step(in, S(0.1), out) == Status::ok);
+        // Plant: 10 substeps of 10 ms.
+        for (int i = 0; i < 10; ++i) {
+          roll += (out.roll - roll) * S(0.01) / S(0.5);
+          heading = wrap_pi(heading + gravity<S> * std::tan(roll) / S(16) * S(0.01));
+          pos += S(0.01) * ground_velocity(heading, S(16), wind);
+        }
+        if (k > 600) worst_late = std::max(worst_late, std::abs(pos(1)));
+      }
+    });
+    INFO(to_string(law));
+    // After 60 s from 50 m off: within 1 m of the line (ideal data, true wind).
+    CHECK(worst_late < S(1));
+    CHECK(out.imaging);
+    CHECK(std::abs(out.cross_track - pos(1)) < S(0.5));
+  }
+}

@@ -1,0 +1,105 @@
+// The closed loop: bounds with the oracle wind, every configuration through every scenario
+// without a non-finite value, a 10 s GNSS outage flown on dead reckoning, and determinism.
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "monte_carlo.hpp"
+#include "runner.hpp"
+
+using namespace leeway;
+using namespace leeway::loop;
+
+namespace {
+// The frozen seeds of these tests.
+constexpr std::uint64_t kFirstSeed = 101;
+constexpr int kSeeds = 8;
+}  // namespace
+
+TEST_CASE("gentle with the oracle wind: straight-leg deviation bounds", "[loop]") {
+  // With the true wind handed in, what is left is the guidance law, the turbulence and the
+  // GNSS (1 m sigma wandering bias per axis: a floor near 0.8 m against the true position).
+  // Measured over seeds 101-108 (mean / worst seed): L1 1.38 / 1.74 m, vector field
+  // 1.86 / 2.33 m. Bounds keep about 20% margin: mean below 1.7 / 2.2 m, every seed below
+  // 2.2 / 2.8 m.
+  struct Bound {
+    GuidanceLaw law;
+    double mean, worst;
+  };
+  for (const Bound b : {Bound{GuidanceLaw::l1, 1.7, 2.2}, Bound{GuidanceLaw::vector_field, 2.2, 2.8}}) {
+    const auto cells = run_cells({RunConfig{"gentle", b.law, WindSource::oracle, kFirstSeed}}, kSeeds, kFirstSeed, 2);
+    const CellResult& c = cells.front();
+    INFO(to_string(b.law) << ": mean " << c.deviation_true.mean);
+    CHECK(c.deviation_true.mean < b.mean);
+    for (const auto& r : c.per_run) {
+      CHECK(r.finished);
+      CHECK(r.cross_track_true.mean_abs < b.worst);
+      CHECK(r.cross_track_true.samples > 3000u);  // 7 lines of about 55 s each at 10 Hz
+    }
+  }
+}
+
+TEST_CASE("every configuration completes every scenario with finite values", "[loop]") {
+  std::vector<RunConfig> configs;
+  for (const auto& sc : scenario_names()) {
+    for (GuidanceLaw g : all_guidance_laws()) {
+      for (WindSource w : all_wind_sources()) configs.push_back(RunConfig{sc, g, w, kFirstSeed});
+    }
+  }
+  const auto cells = run_cells(configs, 2, kFirstSeed, 0);
+  for (const auto& c : cells) {
+    INFO(c.config.scenario << " " << to_string(c.config.guidance) << " " << to_string(c.config.wind));
+    CHECK(c.non_finite == 0);
+    CHECK(c.rejections == 0);
+    CHECK(c.unfinished == 0);
+    CHECK(std::isfinite(c.deviation_true.mean));
+  }
+}
+
+TEST_CASE("a 10 s GNSS outage is flown on dead reckoning within a stated distance", "[loop]") {
+  // gentle with no GNSS from 200 s to 210 s (in a turn-around or on a line, depending on the
+  // seed). The position filter dead-reckons on air velocity + wind + its last velocity
+  // correction. Bound: the true deviation from 200 s to 230 s stays below 10 m with the oracle
+  // wind on each of seeds 101-108 (measured: 2.7-7.0 m). Without a wind estimate (a 4 m/s
+  // error over 10 s) it exceeds 10 m on most seeds (measured: 6 of 8 above 13 m), which shows
+  // the bound is not trivially met.
+  Scenario sc = make_scenario("gentle");
+  sc.plant.sensors.faults.gnss_outage = true;
+  sc.plant.sensors.faults.gnss_outage_start = 200;
+  sc.plant.sensors.faults.gnss_outage_end = 210;
+  auto worst = [&](WindSource w, std::uint64_t seed) {
+    std::vector<LogRow> log;
+    const RunResult r = run(sc, RunConfig{"", GuidanceLaw::vector_field, w, seed}, &log);
+    REQUIRE(r.all_finite);
+    double m = 0;
+    for (const auto& row : log) {
+      if (row.t >= 200 && row.t <= 230) m = std::max(m, std::abs(row.xtrack_true));
+    }
+    return m;
+  };
+  int none_above = 0;
+  for (std::uint64_t seed = kFirstSeed; seed < kFirstSeed + kSeeds; ++seed) {
+    INFO("seed " << seed);
+    CHECK(worst(WindSource::oracle, seed) < 10.0);
+    none_above += worst(WindSource::none, seed) > 10.0 ? 1 : 0;
+  }
+  CHECK(none_above >= 5);
+}
+
+TEST_CASE("same seed, same numbers, bit for bit", "[loop]") {
+  for (WindSource w : all_wind_sources()) {
+    const RunConfig c{"strong", GuidanceLaw::vector_field, w, 7};
+    std::vector<LogRow> a, b;
+    const RunResult ra = run(c, &a), rb = run(c, &b);
+    REQUIRE(a.size() == b.size());
+    CHECK(ra.cross_track_true.mean_abs == rb.cross_track_true.mean_abs);
+    CHECK(ra.wind_error.rms == rb.wind_error.rms);
+    bool same = true;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      same = same && a[i].north == b[i].north && a[i].east == b[i].east && a[i].wind_n == b[i].wind_n;
+    }
+    CHECK(same);
+    const RunResult other = run(RunConfig{"strong", GuidanceLaw::vector_field, w, 8});
+    CHECK(other.cross_track_true.mean_abs != ra.cross_track_true.mean_abs);
+  }
+}
