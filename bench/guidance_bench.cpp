@@ -1,5 +1,6 @@
-// Guidance laws, one call each (line and orbit), float and double. Guide: PX4 ECL L1
-// navigate_waypoints about 730 instructions per call; target at most 0.8x (584).
+// Guidance laws, one call each (line and orbit), float and double. Guides: PX4 ECL L1
+// navigate_waypoints about 730 instructions per call, PX4 v1.14 NPFG guideToPath about 680
+// (line) / 740 (orbit); targets at most 0.8x (584; 544 / 592).
 #include "leeway/guidance.hpp"
 #include "support/bench_support.hpp"
 
@@ -91,6 +92,76 @@ void BM_vector_field_orbit(benchmark::State& state) {
 }
 LEEWAY_BENCH_TEMPLATE(BM_vector_field_orbit, float);
 LEEWAY_BENCH_TEMPLATE(BM_vector_field_orbit, double);
+
+template <class S>
+void BM_npfg_line(benchmark::State& state) {
+  leeway::Npfg<S> npfg;
+  const leeway::LinePath<S> line = bench_line<S>();
+  leeway::Vector2<S> p(S(200), S(60));
+  const leeway::Vector2<S> v(S(15), S(8));
+  const leeway::Vector2<S> wind(S(3), S(-4));
+  leeway::NpfgOutput<S> out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p);
+    const leeway::Status s = npfg.update_line(p, v, S(0.6), S(16), line, wind, true, out);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out);
+  }
+}
+LEEWAY_BENCH_TEMPLATE(BM_npfg_line, float);
+LEEWAY_BENCH_TEMPLATE(BM_npfg_line, double);
+
+template <class S>
+void BM_npfg_orbit(benchmark::State& state) {
+  leeway::Npfg<S> npfg;
+  const leeway::OrbitPath<S> orbit = bench_orbit<S>();
+  leeway::Vector2<S> p(S(250), S(60));
+  const leeway::Vector2<S> v(S(3), S(17));
+  const leeway::Vector2<S> wind(S(3), S(-4));
+  leeway::NpfgOutput<S> out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(p);
+    const leeway::Status s = npfg.update_orbit(p, v, S(1.5), S(16), orbit, wind, true, out);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out);
+  }
+}
+LEEWAY_BENCH_TEMPLATE(BM_npfg_orbit, float);
+LEEWAY_BENCH_TEMPLATE(BM_npfg_orbit, double);
+
+// NPFG from a path point (tangent, curvature, cross-track given), as PX4's guideToPath takes
+// the closest point and tangent: the guidance alone, without the path geometry.
+template <class S, bool orbit>
+void npfg_from_path_point(benchmark::State& state) {
+  leeway::Npfg<S> npfg;
+  leeway::PathPoint<S> pp;
+  if (orbit) {
+    (void)bench_orbit<S>().evaluate_local(leeway::Vector2<S>(S(250), S(60)), pp);
+  } else {
+    (void)bench_line<S>().evaluate(leeway::Vector2<S>(S(200), S(60)), pp);
+  }
+  const leeway::Vector2<S> v = orbit ? leeway::Vector2<S>(S(3), S(17)) : leeway::Vector2<S>(S(15), S(8));
+  const leeway::Vector2<S> wind(S(3), S(-4));
+  leeway::NpfgOutput<S> out;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(pp);
+    const leeway::Status s = npfg.update(pp, v, S(0.6), S(16), wind, true, out);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out);
+  }
+}
+template <class S>
+void BM_npfg_path_point_line(benchmark::State& state) {
+  npfg_from_path_point<S, false>(state);
+}
+template <class S>
+void BM_npfg_path_point_orbit(benchmark::State& state) {
+  npfg_from_path_point<S, true>(state);
+}
+LEEWAY_BENCH_TEMPLATE(BM_npfg_path_point_line, float);
+LEEWAY_BENCH_TEMPLATE(BM_npfg_path_point_line, double);
+LEEWAY_BENCH_TEMPLATE(BM_npfg_path_point_orbit, float);
+LEEWAY_BENCH_TEMPLATE(BM_npfg_path_point_orbit, double);
 
 template <class S>
 void BM_route_update(benchmark::State& state) {

@@ -2,7 +2,8 @@
 // lag, in double whatever the guidance precision. State: north, east [m], heading psi, roll phi
 // [rad]; airspeed V constant unless set; wind (north, east) blowing toward.
 //   n' = V cos psi + w_n,  e' = V sin psi + w_e,  psi' = g tan(phi) / V,  phi' = (phi_c - phi) / tau
-// The roll lag is integrated exactly over a step, the rest with the midpoint rule in 4 sub-steps.
+// The roll lag is integrated exactly over a step, the rest with the midpoint rule in 4 sub-steps;
+// optionally the airspeed follows a command with a first-order lag of 1 s.
 // Not the sim layer's plant: a minimal model written for these tests.
 #pragma once
 
@@ -16,6 +17,7 @@ struct KinematicPlane {
   double north = 0.0, east = 0.0, heading = 0.0, roll = 0.0;
   double airspeed = 18.0;
   double roll_tau = 0.5;
+  double airspeed_tau = 1.0;  ///< first-order lag of the airspeed to its command [s]
   Vector2<double> wind = Vector2<double>::Zero();
 
   Vector2<double> position() const { return Vector2<double>(north, east); }
@@ -25,6 +27,12 @@ struct KinematicPlane {
   double course() const {
     const Vector2<double> v = ground_velocity();
     return std::atan2(v(1), v(0));
+  }
+
+  /// Steps with an airspeed command: the airspeed follows it with a first-order lag.
+  void step(double roll_command, double dt, double airspeed_command) {
+    airspeed = airspeed_command + (airspeed - airspeed_command) * std::exp(-dt / airspeed_tau);
+    step(roll_command, dt);
   }
 
   void step(double roll_command, double dt) {

@@ -76,4 +76,62 @@ inline ResponseMetrics fly(Law law, KinematicPlane p, const LinePath<S>& line, c
   return tr.m;
 }
 
+/// Extra figures of an NPFG run.
+struct NpfgRun {
+  ResponseMetrics m;
+  double min_ground_speed_late = 1e300;  ///< smallest ground speed over the last quarter [m/s]
+  double airspeed_ref_late = 0.0;        ///< airspeed reference at the end [m/s]
+  double mean_late_error = 0.0;          ///< mean signed cross-track error over the last quarter [m]
+};
+
+/// Flies NPFG (roll through RollSetpoint, the plane's airspeed following the reference) on a
+/// line or an orbit; the guidance gets `wind_estimate` (and `wind_valid`), the plane flies in
+/// its own `wind`.
+template <class S, bool Orbit>
+inline NpfgRun fly_npfg(KinematicPlane p, const LinePath<S>& line, const OrbitPath<S>& orbit,
+                        const Vector2<double>& wind_estimate, bool wind_valid, double T, double band,
+                        const typename Npfg<S>::Params& params = typename Npfg<S>::Params{}, double dt = 0.02) {
+  using V = Vector2<S>;
+  Npfg<S> npfg;
+  NpfgRun run;
+  if (npfg.set_params(params) != Status::ok) {
+    run.m.failed = true;
+    return run;
+  }
+  RollSetpoint<S> roll;
+  Tracker tr;
+  tr.band = band;
+  tr.T = T;
+  const int n = static_cast<int>(std::lround(T / dt));
+  double sum = 0.0;
+  int count = 0;
+  for (int i = 0; i <= n; ++i) {
+    const double t = i * dt;
+    const V pos = p.position().cast<S>();
+    const V vel = p.ground_velocity().cast<S>();
+    NpfgOutput<S> o;
+    const Status s = Orbit ? npfg.update_orbit(pos, vel, S(p.heading), S(p.airspeed), orbit, wind_estimate.cast<S>(),
+                                               wind_valid, o)
+                           : npfg.update_line(pos, vel, S(p.heading), S(p.airspeed), line, wind_estimate.cast<S>(),
+                                              wind_valid, o);
+    S roll_cmd = S(0);
+    if (s != Status::ok || roll.from_roll(o.roll_setpoint, S(dt), roll_cmd) != Status::ok) {
+      run.m = failed(tr);
+      return run;
+    }
+    const double e = double(o.course.cross_track);
+    tr.add(e, t);
+    if (t > 0.75 * T) {
+      sum += e;
+      ++count;
+      run.min_ground_speed_late = std::fmin(run.min_ground_speed_late, p.ground_velocity().norm());
+    }
+    run.airspeed_ref_late = double(o.heading.airspeed_reference);
+    p.step(double(roll_cmd), dt, double(o.heading.airspeed_reference));
+  }
+  run.m = tr.m;
+  run.mean_late_error = count > 0 ? sum / count : 0.0;
+  return run;
+}
+
 }  // namespace leeway::test

@@ -1,5 +1,5 @@
-// Guidance layer self-tests in float: path geometry, bisector switching, one L1 and one
-// vector-field call with hand-derived results.
+// Guidance layer self-tests in float: path geometry, bisector switching, one L1, one
+// vector-field and one NPFG call with hand-derived results.
 #include "checks.hpp"
 #include "leeway/guidance.hpp"
 
@@ -53,6 +53,19 @@ void checks_guidance(Runner& r) {
           "vector field line step");
   r.near(vo.course_command, deg_to_rad(-30.0f), 1e-5f, "course command -30 deg at k e = 1");
   r.near(vo.heading_command, deg_to_rad(-55.65891f), 1e-5f, "heading crabs into the wind");
+
+  r.section("guidance/npfg");
+  Npfg<S> npfg;
+  NpfgOutput<S> no;
+  // Excess wind: on the northbound line, wind 18.4 m/s toward the west, flying north-east-ish.
+  // Airspeed reference sqrt(5^2 + 18.4^2) = 19.0672 m/s; heading asin(18.4 / 19.0672) = 1.30546 rad.
+  r.check(npfg.update_line(V(100.0f, 0.0f), V(5.0f, 0.0f), 1.3f, 19.0f, line, V(0.0f, -18.4f), true, no) ==
+              Status::ok,
+          "NPFG line step");
+  r.near(no.heading.airspeed_reference, 19.06725f, 1e-3f, "airspeed raised for 5 m/s over ground");
+  r.near(no.heading.heading_command(), 1.305464f, 1e-4f, "heading into the excess wind");
+  r.near(no.course.track_error_bound, 35.0f, 1e-4f, "e_b = 5 m/s x 10 s x 0.7");
+  r.check(no.heading.feasible, "course feasible at the raised airspeed");
 }
 
 }  // namespace leeway::selftest

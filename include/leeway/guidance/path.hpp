@@ -76,6 +76,17 @@ struct OrbitPath {
   /// direction of travel, in [0, 2 pi radius). A point at the centre (closer than 1e-3 m) is
   /// degenerate_geometry; invalid members give invalid_params. `out` is written only on ok.
   [[nodiscard]] Status evaluate(const Vector2<Scalar>& p, PathPoint<Scalar>& out) const noexcept {
+    const Status s = evaluate_local(p, out);
+    if (s != Status::ok) return s;
+    const Vector2<Scalar> u = (out.closest - center) / radius;
+    const Scalar bearing = std::atan2(u(1), u(0));  // from the centre, clockwise from north
+    out.along_track = radius * wrap_two_pi(Scalar(direction) * bearing);
+    return Status::ok;
+  }
+
+  /// As evaluate, without the along-track distance (set to 0; saves an atan2): what the
+  /// guidance laws need. Same statuses.
+  [[nodiscard]] Status evaluate_local(const Vector2<Scalar>& p, PathPoint<Scalar>& out) const noexcept {
     if (!valid()) return Status::invalid_params;
     if (!all_finite(p)) return Status::rejected_non_finite;
     const Vector2<Scalar> r = p - center;
@@ -87,8 +98,7 @@ struct OrbitPath {
     out.tangent = Vector2<Scalar>(-dir * u(1), dir * u(0));  // u rotated by +-90 deg
     out.curvature = dir / radius;
     out.cross_track = dir * (radius - dist);
-    const Scalar bearing = std::atan2(u(1), u(0));  // from the centre, clockwise from north
-    out.along_track = radius * wrap_two_pi(dir * bearing);
+    out.along_track = Scalar(0);
     return Status::ok;
   }
 };

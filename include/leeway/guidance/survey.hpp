@@ -62,13 +62,6 @@ struct SurveyPlan {
 
 namespace detail {
 
-template <class Scalar, int MaxSegments>
-[[nodiscard]] inline bool survey_push(SurveyPlan<Scalar, MaxSegments>& plan, const SurveySegment<Scalar>& s) noexcept {
-  if (plan.count >= MaxSegments) return false;
-  plan.segments[plan.count++] = s;
-  return true;
-}
-
 template <class Scalar>
 inline SurveySegment<Scalar> survey_line(const Vector2<Scalar>& a, const Vector2<Scalar>& b, bool imaging) noexcept {
   SurveySegment<Scalar> s;
@@ -174,63 +167,65 @@ template <class Scalar, int MaxSegments>
     return extent(lo > ymin ? lo : ymin, hi < ymax ? hi : ymax, xl, xr);
   };
 
-  SurveyPlan<Scalar, MaxSegments> out;
-  out.turn_radius = radius;
-  out.line_count = lines;
+  // Two passes over the same generator: a dry one that validates and counts, then the one
+  // that writes, so that `plan` changes only on success (and needs no copy on the stack).
   const Scalar ov = params.overshoot;
-  Scalar xl, xr;
-  if (!band(y0, xl, xr)) return Status::degenerate_geometry;
-  Scalar x_start = xl - ov;  // line 0 flies +x
-  for (int k = 0; k < lines; ++k) {
-    const Scalar s = (k % 2 == 0) ? Scalar(1) : Scalar(-1);
-    const Scalar y = y0 + Scalar(k) * d;
-    if (!band(y, xl, xr)) return Status::degenerate_geometry;
-    Scalar x_end = s > Scalar(0) ? xr + ov : xl - ov;
-    Scalar nl = Scalar(0), nr = Scalar(0);
-    const bool last = k + 1 == lines;
-    if (!last) {
-      if (!band(y + d, nl, nr)) return Status::degenerate_geometry;
-      x_end = s > Scalar(0) ? std::fmax(x_end, nr + ov) : std::fmin(x_end, nl - ov);
-    }
-    const V a = origin + x_start * ux + y * uy;
-    const V b = origin + x_end * ux + y * uy;
-    if (!detail::survey_push(out, detail::survey_line(a, b, true))) return Status::capacity_exceeded;
-    if (last) break;
-    // Turn-around in a frame at b: fx along the flight, fy toward the next line.
-    const V fx = s * ux, fy = uy;
-    const int toward = s > Scalar(0) ? 1 : -1;  // fy is right of fx when flying +x
-    auto at = [&](Scalar lx, Scalar ly) { return V(b + lx * fx + ly * fy); };
-    Scalar run_in = Scalar(0);
-    if (d >= Scalar(2) * radius) {
-      const Scalar straight = d - Scalar(2) * radius;
-      if (!detail::survey_push(out, detail::survey_arc(at(0, radius), radius, toward, b, half_pi<Scalar>))) {
-        return Status::capacity_exceeded;
+  int needed = 0;
+  auto generate = [&](bool write) -> bool {
+    auto emit = [&](const SurveySegment<Scalar>& seg) {
+      if (write) {
+        plan.segments[plan.count++] = seg;
+      } else {
+        ++needed;
       }
-      if (straight > Scalar(1e-3f)) {
-        if (!detail::survey_push(out, detail::survey_line(at(radius, radius), at(radius, d - radius), false))) {
-          return Status::capacity_exceeded;
+    };
+    Scalar xl, xr;
+    if (!band(y0, xl, xr)) return false;
+    Scalar x_start = xl - ov;  // line 0 flies +x
+    for (int k = 0; k < lines; ++k) {
+      const Scalar s = (k % 2 == 0) ? Scalar(1) : Scalar(-1);
+      const Scalar y = y0 + Scalar(k) * d;
+      if (!band(y, xl, xr)) return false;
+      Scalar x_end = s > Scalar(0) ? xr + ov : xl - ov;
+      Scalar nl = Scalar(0), nr = Scalar(0);
+      const bool last = k + 1 == lines;
+      if (!last) {
+        if (!band(y + d, nl, nr)) return false;
+        x_end = s > Scalar(0) ? std::fmax(x_end, nr + ov) : std::fmin(x_end, nl - ov);
+      }
+      const V a = origin + x_start * ux + y * uy;
+      const V b = origin + x_end * ux + y * uy;
+      emit(detail::survey_line(a, b, true));
+      if (last) break;
+      // Turn-around in a frame at b: fx along the flight, fy toward the next line.
+      const V fx = s * ux, fy = uy;
+      const int toward = s > Scalar(0) ? 1 : -1;  // fy is right of fx when flying +x
+      auto at = [&](Scalar lx, Scalar ly) { return V(b + lx * fx + ly * fy); };
+      Scalar run_in = Scalar(0);
+      if (d >= Scalar(2) * radius) {
+        emit(detail::survey_arc(at(0, radius), radius, toward, b, half_pi<Scalar>));
+        if (d - Scalar(2) * radius > Scalar(1e-3f)) {
+          emit(detail::survey_line(at(radius, radius), at(radius, d - radius), false));
         }
+        emit(detail::survey_arc(at(0, d - radius), radius, toward, at(radius, d - radius), half_pi<Scalar>));
+      } else {
+        const Scalar x2 = std::sqrt(Scalar(4) * radius * radius - d * d);
+        const Scalar alpha = std::acos(d / (Scalar(2) * radius));
+        emit(detail::survey_arc(at(0, -radius), radius, -toward, b, alpha));
+        emit(detail::survey_arc(at(x2, d - radius), radius, toward, at(Scalar(0.5) * x2, Scalar(0.5) * d - radius),
+                                pi<Scalar> + alpha));
+        run_in = x2;
       }
-      if (!detail::survey_push(
-              out, detail::survey_arc(at(0, d - radius), radius, toward, at(radius, d - radius), half_pi<Scalar>))) {
-        return Status::capacity_exceeded;
-      }
-    } else {
-      const Scalar x2 = std::sqrt(Scalar(4) * radius * radius - d * d);
-      const Scalar alpha = std::acos(d / (Scalar(2) * radius));
-      const V tangent_point = at(Scalar(0.5) * x2, Scalar(0.5) * d - radius);
-      if (!detail::survey_push(out, detail::survey_arc(at(0, -radius), radius, -toward, b, alpha))) {
-        return Status::capacity_exceeded;
-      }
-      if (!detail::survey_push(
-              out, detail::survey_arc(at(x2, d - radius), radius, toward, tangent_point, pi<Scalar> + alpha))) {
-        return Status::capacity_exceeded;
-      }
-      run_in = x2;
+      x_start = x_end + s * run_in;
     }
-    x_start = x_end + s * run_in;
-  }
-  plan = out;
+    return true;
+  };
+  if (!generate(false)) return Status::degenerate_geometry;
+  if (needed > MaxSegments) return Status::capacity_exceeded;
+  plan.count = 0;
+  plan.turn_radius = radius;
+  plan.line_count = lines;
+  (void)generate(true);  // the dry pass proved it succeeds
   return Status::ok;
 }
 

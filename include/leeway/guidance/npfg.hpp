@@ -1,0 +1,361 @@
+// Nonlinear path following guidance, NPFG (Stastny and Siegwart, "On Flying Backwards:
+// Preventing Run-away of Small, Low-speed, Fixed-wing UAVs in Strong Winds", IROS 2019;
+// Stastny, PhD thesis, ETH Zurich 2020, paper III), in the three stages of PX4's newer split:
+// (1) course command: track-error bound e_b = V_g x period x damping, look-ahead angle
+//     (pi/2)(1 - e/e_b)^2, bearing feasibility, period adaptation and the curvature
+//     feed-forward; (2) course to heading through the wind triangle, which also sets the
+//     airspeed reference that keeps a minimum forward ground speed, up to a maximum airspeed;
+// (3) the heading loop, a = (4 pi damping / period) V_a sin(heading error).
+// Conventions: NED, wind = velocity of the air (blowing toward), cross-track positive right of
+// track, curvature > 0 turning right, lateral acceleration > 0 turns right.
+#pragma once
+
+#include <cmath>
+
+#include "leeway/core/angles.hpp"
+#include "leeway/core/scalar.hpp"
+#include "leeway/core/status.hpp"
+#include "leeway/guidance/path.hpp"
+
+namespace leeway {
+
+/// Stage 1 output: the course command and its diagnostics.
+template <class Scalar>
+struct NpfgCourse {
+  Vector2<Scalar> bearing{Vector2<Scalar>::UnitX()};  ///< unit bearing vector (north, east): the course command
+  Scalar lateral_accel_ff{0};        ///< curvature feed-forward, ramped in [m/s^2]
+  Scalar track_error_bound{0};       ///< e_b [m]
+  Scalar adapted_period{0};          ///< period after the stability bounds [s]
+  Scalar look_ahead_angle{0};        ///< angle of the bearing from the track-error direction [rad]
+  Scalar track_proximity{0};         ///< sin^2(look-ahead angle): 1 on the track, 0 beyond e_b
+  Scalar feasibility{1};             ///< bearing feasibility in [0, 1] (0: the wind wins)
+  Scalar feasibility_on_track{1};    ///< feasibility of the path tangent at the closest point
+  Scalar cross_track{0};             ///< signed cross-track error [m]
+  /// The course command [rad], from north clockwise (computed on demand: one atan2).
+  Scalar course_command() const noexcept { return std::atan2(bearing(1), bearing(0)); }
+};
+
+/// Stage 2 output: heading and airspeed reference for a course in a wind.
+template <class Scalar>
+struct NpfgHeading {
+  Vector2<Scalar> air_direction{Vector2<Scalar>::UnitX()};  ///< unit air-velocity direction to fly: the heading command
+  Scalar airspeed_reference{0};   ///< airspeed to fly [m/s], in [nominal, max]
+  Scalar min_airspeed{0};         ///< airspeed that keeps the minimum forward ground speed [m/s]
+  bool feasible{true};            ///< the course can be flown at the reference airspeed
+  /// The heading command [rad], from north clockwise (computed on demand: one atan2).
+  Scalar heading_command() const noexcept { return std::atan2(air_direction(1), air_direction(0)); }
+};
+
+/// Everything one NPFG step produces.
+template <class Scalar>
+struct NpfgOutput {
+  NpfgCourse<Scalar> course{};    ///< stage 1
+  NpfgHeading<Scalar> heading{};  ///< stage 2
+  Scalar lateral_accel{0};        ///< heading loop plus curvature feed-forward [m/s^2]
+  Scalar roll_setpoint{0};        ///< atan(a / g) within the roll limit [rad] (no slew limit)
+  bool wind_used{true};           ///< false: the no-wind fallback ran (course loop on ground velocity)
+};
+
+/// NPFG with PX4's defaults.
+template <class Scalar>
+class Npfg {
+ public:
+  /// Parameters (PX4 names and defaults).
+  struct Params {
+    Scalar period{10};                        ///< NPFG_PERIOD [s], > 0
+    Scalar damping{Scalar(0.7)};              ///< NPFG_DAMPING, in (0, 1]
+    Scalar roll_time_constant{Scalar(0.5)};   ///< NPFG_ROLL_TC [s], >= 0 (0 disables the lower bound)
+    Scalar roll_limit{Scalar(0.872664626f)};  ///< FW_R_LIM, 50 deg [rad], in (0, 80 deg]
+    bool period_lower_bound{true};            ///< NPFG_LB_PERIOD
+    bool period_upper_bound{true};            ///< NPFG_UB_PERIOD (only with the lower bound)
+    Scalar period_safety_factor{Scalar(1.5)}; ///< NPFG_PERIOD_SF, >= 1
+    Scalar airspeed_nominal{15};              ///< nominal airspeed [m/s] (PX4 NPFG default 15)
+    Scalar airspeed_max{20};                  ///< FW_AIRSPD_MAX [m/s], >= nominal
+    Scalar min_ground_speed{5};               ///< FW_GND_SPD_MIN [m/s], >= 0
+    Scalar airspeed_buffer{Scalar(1.5)};      ///< feasibility transition width [m/s] (PX4 AIRSPEED_BUFFER), > 0
+    /// True for finite values in range.
+    bool valid() const noexcept {
+      return all_finite(period, damping, roll_time_constant, roll_limit, period_safety_factor, airspeed_nominal,
+                        airspeed_max, min_ground_speed, airspeed_buffer) &&
+             period > Scalar(0) && damping > Scalar(0) && damping <= Scalar(1) && roll_time_constant >= Scalar(0) &&
+             roll_limit > Scalar(0) && roll_limit <= deg_to_rad(Scalar(80)) && period_safety_factor >= Scalar(1) &&
+             airspeed_nominal > Scalar(0) && airspeed_max >= airspeed_nominal && min_ground_speed >= Scalar(0) &&
+             airspeed_buffer > Scalar(0);
+    }
+  };
+
+  Npfg() = default;
+
+  /// Sets the parameters; invalid_params leaves the old ones.
+  [[nodiscard]] Status set_params(const Params& p) noexcept {
+    if (!p.valid()) return Status::invalid_params;
+    params_ = p;
+    return Status::ok;
+  }
+  const Params& params() const noexcept { return params_; }
+
+  /// Stage 1 on a path point (from LinePath / OrbitPath::evaluate): the course command.
+  /// ground_velocity and wind (north, east) [m/s]. rejected_non_finite; `out` written on ok.
+  [[nodiscard]] Status guide(const PathPoint<Scalar>& pp, const Vector2<Scalar>& ground_velocity,
+                             const Vector2<Scalar>& wind, NpfgCourse<Scalar>& out) const noexcept {
+    if (!all_finite(pp.tangent, pp.curvature, pp.cross_track, ground_velocity, wind)) {
+      return Status::rejected_non_finite;
+    }
+    course_stage(pp, ground_velocity, wind, out);
+    return Status::ok;
+  }
+
+  /// Stage 2: the heading and airspeed reference that fly the course of the unit vector
+  /// `bearing` in `wind`. The airspeed reference is the nominal airspeed, raised to keep
+  /// min_ground_speed along the course (V_min = sqrt((V_g,min - w_along)^2 + w_cross^2)), at
+  /// most airspeed_max. When the course cannot be flown even then, the heading that loses
+  /// least ground (PX4's mitigation). rejected_non_finite; `out` written on ok.
+  [[nodiscard]] Status course_to_heading(const Vector2<Scalar>& bearing, const Vector2<Scalar>& wind,
+                                         NpfgHeading<Scalar>& out) const noexcept {
+    if (!all_finite(bearing, wind)) return Status::rejected_non_finite;
+    heading_stage(bearing, wind, out);
+    return Status::ok;
+  }
+
+  /// Stage 2 for a course angle [rad]; as above.
+  [[nodiscard]] Status course_to_heading(Scalar course, const Vector2<Scalar>& wind,
+                                         NpfgHeading<Scalar>& out) const noexcept {
+    if (!is_finite(course)) return Status::rejected_non_finite;
+    return course_to_heading(Vector2<Scalar>(std::cos(course), std::sin(course)), wind, out);
+  }
+
+  /// Stage 3: lateral acceleration from the heading error, (4 pi damping / period) V sin(err),
+  /// held at its maximum beyond 90 deg of error. speed > 0 (airspeed, or ground speed when
+  /// closing on the course). rejected_non_finite, rejected_out_of_range; `accel` on ok.
+  [[nodiscard]] Status heading_to_lateral_accel(Scalar heading_command, Scalar heading, Scalar speed, Scalar period,
+                                                Scalar& accel) const noexcept {
+    if (!all_finite(heading_command, heading, speed, period)) return Status::rejected_non_finite;
+    if (!(speed > Scalar(0)) || !(period > Scalar(0))) return Status::rejected_out_of_range;
+    accel = loop(Vector2<Scalar>(std::cos(heading_command), std::sin(heading_command)),
+                 Vector2<Scalar>(std::cos(heading), std::sin(heading)), speed, period);
+    return Status::ok;
+  }
+
+  /// One full step on a line: stages 1-3 and the roll setpoint. p position, ground_velocity,
+  /// heading [rad] and airspeed [m/s] of the aircraft, wind estimate and its validity. Without
+  /// a valid wind (wind_valid false) the documented fallback runs: stage 1 with zero wind,
+  /// no stage 2 (heading command = course command, nominal airspeed reference), and stage 3
+  /// closes on the course over ground at the ground speed, so a steady wind leaves no
+  /// steady cross-track error (PX4#22411 discusses flying NPFG without a wind estimate).
+  /// Statuses: rejected_non_finite, rejected_out_of_range (airspeed <= 0, or ground speed
+  /// below 0.1 m/s in the fallback), degenerate_geometry; `out` written on ok.
+  [[nodiscard]] Status update_line(const Vector2<Scalar>& p, const Vector2<Scalar>& ground_velocity, Scalar heading,
+                                   Scalar airspeed, const LinePath<Scalar>& line, const Vector2<Scalar>& wind,
+                                   bool wind_valid, NpfgOutput<Scalar>& out) const noexcept {
+    PathPoint<Scalar> pp;
+    const Status s = line.evaluate(p, pp);
+    if (s != Status::ok) return s;
+    return update(pp, ground_velocity, heading, airspeed, wind, wind_valid, out);
+  }
+
+  /// One full step on an orbit; as update_line, plus invalid_params for a bad orbit and
+  /// degenerate_geometry at the centre.
+  [[nodiscard]] Status update_orbit(const Vector2<Scalar>& p, const Vector2<Scalar>& ground_velocity, Scalar heading,
+                                    Scalar airspeed, const OrbitPath<Scalar>& orbit, const Vector2<Scalar>& wind,
+                                    bool wind_valid, NpfgOutput<Scalar>& out) const noexcept {
+    PathPoint<Scalar> pp;
+    const Status s = orbit.evaluate_local(p, pp);
+    if (s != Status::ok) return s;
+    return update(pp, ground_velocity, heading, airspeed, wind, wind_valid, out);
+  }
+
+  /// One full step from a path point (tangent, curvature and cross-track from any path's
+  /// evaluate), as PX4's guideToPath takes the closest point and tangent. Statuses as
+  /// update_line without the geometry ones.
+  [[nodiscard]] Status update(const PathPoint<Scalar>& pp, const Vector2<Scalar>& vg, Scalar heading, Scalar airspeed,
+                              const Vector2<Scalar>& wind, bool wind_valid, NpfgOutput<Scalar>& out) const noexcept {
+    // One finiteness test for all eleven inputs: a NaN or an infinity makes the sum non-finite
+    // (inf - inf is NaN). Finite inputs near the largest float could overflow it; no physical
+    // input is that large, and such a call is rejected too.
+    const Scalar sum = pp.tangent(0) + pp.tangent(1) + pp.curvature + pp.cross_track + vg(0) + vg(1) + heading +
+                       airspeed + wind(0) + wind(1);
+    if (!is_finite(sum)) return Status::rejected_non_finite;
+    if (!(airspeed > Scalar(0))) return Status::rejected_out_of_range;
+    const Scalar gs2 = vg.squaredNorm();
+    if (!wind_valid && !(gs2 > Scalar(0.01))) return Status::rejected_out_of_range;
+    // All inputs checked: the stages below cannot fail, so they write `out` directly.
+    const Vector2<Scalar> w = wind_valid ? wind : Vector2<Scalar>::Zero();
+    course_stage(pp, vg, w, out.course);
+    Scalar a_fb;
+    if (wind_valid) {
+      heading_stage(out.course.bearing, w, out.heading);
+      a_fb = loop(out.heading.air_direction, Vector2<Scalar>(std::cos(heading), std::sin(heading)), airspeed,
+                  out.course.adapted_period);
+    } else {
+      const Scalar speed = std::sqrt(gs2);
+      out.heading.air_direction = out.course.bearing;
+      out.heading.airspeed_reference = params_.airspeed_nominal;
+      out.heading.min_airspeed = Scalar(0);
+      out.heading.feasible = true;
+      a_fb = loop(out.course.bearing, vg / speed, speed, out.course.adapted_period);
+    }
+    out.lateral_accel = a_fb + out.course.lateral_accel_ff;
+    out.roll_setpoint = clamp(std::atan(out.lateral_accel / gravity<Scalar>), -params_.roll_limit, params_.roll_limit);
+    out.wind_used = wind_valid;
+    return Status::ok;
+  }
+
+ private:
+  static Scalar cross(const Vector2<Scalar>& a, const Vector2<Scalar>& b) noexcept { return a(0) * b(1) - a(1) * b(0); }
+  static Scalar max_of(Scalar a, Scalar b) noexcept { return a < b ? b : a; }
+
+  void course_stage(const PathPoint<Scalar>& pp, const Vector2<Scalar>& ground_velocity, const Vector2<Scalar>& wind,
+                    NpfgCourse<Scalar>& out) const noexcept {
+    const Vector2<Scalar>& t = pp.tangent;
+    const Scalar vg = ground_velocity.norm();
+    const Vector2<Scalar> air = ground_velocity - wind;
+    const Scalar va = air.norm();
+    const Scalar ws = wind.norm();
+    const Scalar e = std::abs(pp.cross_track);
+    const Scalar w_cross_t = cross(wind, t);
+    const Scalar w_dot_t = wind.dot(t);
+    const Scalar feas_track = feasibility(w_cross_t, w_dot_t, va, ws);
+    const Scalar period = adapt_period(vg, va, ws, e, pp.curvature, feas_track);
+    const Scalar bound = track_error_bound(vg, period * params_.damping);
+    const Scalar look = look_ahead(e / bound);
+    const Scalar sl = std::sin(look), cl = std::cos(look);
+    const Scalar proximity = sl * sl;
+    // Toward the path across it (cos) and along the tangent (sin).
+    const Scalar side = pp.cross_track < Scalar(0) ? Scalar(-1) : Scalar(1);
+    const Vector2<Scalar> normal(-t(1), t(0));  // right of the tangent
+    const Vector2<Scalar> bearing = -side * cl * normal + sl * t;
+    const Scalar feas = feasibility(cross(wind, bearing), wind.dot(bearing), va, ws);
+    // Curvature feed-forward at the closest point, as if on the track with zero angle error.
+    Scalar ff = Scalar(0);
+    const Scalar kappa = pp.curvature;
+    if (kappa != Scalar(0)) {
+      const Scalar frame_kappa =
+          kappa / max_of(Scalar(1) - kappa * pp.cross_track, std::abs(kappa) * Scalar(0.5));  // 0.5 m min radius
+      const Scalar v_tan = max_of(ground_velocity.dot(t), Scalar(0));
+      const Scalar air_along = std::sqrt(max_of(va * va - w_cross_t * w_cross_t, Scalar(0)));
+      const Scalar speed_ratio = Scalar(1) + w_dot_t / max_of(air_along, Scalar(1e-6f));
+      ff = va * speed_ratio * frame_kappa * v_tan * feas * feas_track * proximity;
+    }
+    out.bearing = bearing;
+    out.lateral_accel_ff = ff;
+    out.track_error_bound = bound;
+    out.adapted_period = period;
+    out.look_ahead_angle = look;
+    out.track_proximity = proximity;
+    out.feasibility = feas;
+    out.feasibility_on_track = feas_track;
+    out.cross_track = pp.cross_track;
+  }
+
+  void heading_stage(const Vector2<Scalar>& bearing, const Vector2<Scalar>& wind, NpfgHeading<Scalar>& out) const noexcept {
+    const Vector2<Scalar>& b = bearing;
+    const Scalar wc = cross(wind, b);
+    const Scalar wd = wind.dot(b);
+    Scalar v_min = Scalar(0);
+    if (params_.min_ground_speed > wd) {
+      const Scalar short_by = params_.min_ground_speed - wd;
+      v_min = std::sqrt(short_by * short_by + wc * wc);
+    }
+    const Scalar va = clamp(v_min, params_.airspeed_nominal, params_.airspeed_max);
+    const Scalar ws2 = wind.squaredNorm();
+    Vector2<Scalar> air;
+    const bool feasible = std::abs(wc) < va && (wd > Scalar(0) || ws2 < va * va);
+    if (feasible) {
+      const Scalar along = std::sqrt(max_of(va * va - wc * wc, Scalar(0)));
+      air = (along * b + wc * Vector2<Scalar>(-b(1), b(0))) / va;  // cancels the wind across b
+    } else {
+      air = (std::sqrt(max_of(ws2 - va * va, Scalar(0))) * b - wind).normalized();
+    }
+    out.air_direction = air;
+    out.airspeed_reference = va;
+    out.min_airspeed = v_min;
+    out.feasible = feasible;
+  }
+
+  // Heading loop on unit vectors: gain x speed x sin(error), held at +-gain x speed beyond 90 deg.
+  Scalar loop(const Vector2<Scalar>& wanted, const Vector2<Scalar>& current, Scalar speed, Scalar period) const noexcept {
+    const Scalar gain = Scalar(4) * pi<Scalar> * params_.damping / period;
+    const Scalar sn = cross(current, wanted);
+    const Scalar s = current.dot(wanted) >= Scalar(0) ? sn : (sn < Scalar(0) ? Scalar(-1) : Scalar(1));
+    return gain * speed * s;
+  }
+
+  // Feasibility of a bearing: sin^2 of (pi/2) clamp((V_a - w_cross) / buffer, 0, 1), with the
+  // whole wind counted as crosswind when it has a component against the bearing.
+  Scalar feasibility(Scalar w_cross, Scalar w_dot, Scalar va, Scalar ws) const noexcept {
+    const Scalar wc = w_dot < Scalar(0) ? ws : std::abs(w_cross);
+    const Scalar x = (va - wc) / params_.airspeed_buffer;
+    if (x >= Scalar(1)) return Scalar(1);
+    if (!(x > Scalar(0))) return Scalar(0);
+    const Scalar sn = std::sin(half_pi<Scalar> * x);
+    return sn * sn;
+  }
+
+  static Scalar track_error_bound(Scalar vg, Scalar time_constant) noexcept {
+    // Below 1 m/s a quadratic keeps the bound positive (the same blend as PX4).
+    return vg > Scalar(1) ? vg * time_constant : Scalar(0.5) * time_constant * (vg * vg + Scalar(1));
+  }
+
+  static Scalar look_ahead(Scalar normalized_error) noexcept {
+    const Scalar n = clamp(normalized_error, Scalar(0), Scalar(1)) - Scalar(1);
+    return half_pi<Scalar> * n * n;
+  }
+
+  // 2 (1 - sqrt(1 - w/V_a)), 2 when the wind exceeds the airspeed.
+  static Scalar wind_factor(Scalar va, Scalar ws) noexcept {
+    if (ws > va || va < Scalar(1e-6f)) return Scalar(2);
+    return Scalar(2) * (Scalar(1) - std::sqrt(Scalar(1) - ws / va));
+  }
+
+  Scalar period_lower_bound(Scalar turn_rate, Scalar wf, Scalar feas_track) const noexcept {
+    const Scalar straight = pi<Scalar> * params_.roll_time_constant / params_.damping;
+    if (turn_rate * wf < Scalar(1e-6f) || params_.damping < Scalar(0.5)) return straight;
+    const Scalar curved = Scalar(4) * pi<Scalar> * params_.roll_time_constant * params_.damping;
+    return curved * feas_track + (Scalar(1) - feas_track) * straight;
+  }
+
+  // The period bounds of PX4's DirectionalGuidance: lower bounds from the roll time constant
+  // (pi tau / damping straight, 4 pi tau damping on curved paths in wind, the latter ramped in
+  // with track proximity) times the safety factor, and an upper bound
+  // 4 pi damping / (turn rate x wind factor x feasibility) for track keeping on curves.
+  Scalar adapt_period(Scalar vg, Scalar va, Scalar ws, Scalar e, Scalar kappa, Scalar feas_track) const noexcept {
+    const Scalar period = params_.period;
+    if (!params_.period_lower_bound || !(params_.roll_time_constant > Scalar(1e-6f))) return period;
+    const Scalar sf = params_.period_safety_factor;
+    const Scalar lb_straight = pi<Scalar> * params_.roll_time_constant / params_.damping * sf;
+    const Scalar turn_rate = std::abs(kappa * va);
+    const bool curved = turn_rate > Scalar(1e-6f);
+    // Quick exits without the wind factor: the curved lower bound never exceeds the larger of
+    // its two end values, and the upper bound never falls below 4 pi damping / (2 turn rate)
+    // (wind factor <= 2, feasibility <= 1).
+    const Scalar lb_windy = Scalar(4) * pi<Scalar> * params_.roll_time_constant * params_.damping * sf;
+    const Scalar lb_max = curved && params_.damping >= Scalar(0.5) && lb_windy > lb_straight ? lb_windy : lb_straight;
+    const Scalar ub_num = Scalar(4) * pi<Scalar> * params_.damping;
+    const bool upper_possible = curved && params_.period_upper_bound && ub_num < Scalar(2) * turn_rate * period;
+    if (lb_max <= period && !upper_possible) return period;
+    Scalar lb_curved = lb_straight;
+    Scalar ub = period;
+    bool upper = false;
+    if (curved) {
+      const Scalar wf = wind_factor(va, ws);
+      lb_curved = period_lower_bound(turn_rate, wf, feas_track) * sf;
+      if (params_.period_upper_bound && turn_rate * wf * feas_track > Scalar(1e-6f)) {
+        ub = ub_num / (turn_rate * wf * feas_track);
+        upper = true;
+      }
+    }
+    if (lb_straight <= period && lb_curved <= period && (!upper || ub >= period)) return period;
+    // Track proximity under the straight-path bound ramps the curved bound in near the track.
+    const Scalar bound = track_error_bound(vg, lb_straight * params_.damping);
+    const Scalar sl = std::sin(look_ahead(e / bound));
+    const Scalar proximity = sl * sl;
+    const Scalar lb = lb_curved * proximity + (Scalar(1) - proximity) * lb_straight;
+    Scalar adapted = max_of(lb, period);
+    if (upper && adapted > ub) adapted = max_of(lb, ub) * proximity + (Scalar(1) - proximity) * adapted;
+    return adapted;
+  }
+
+  Params params_{};
+};
+
+}  // namespace leeway

@@ -1,0 +1,267 @@
+// NPFG (PX4's newer split: course command, course to heading and airspeed reference, heading
+// loop) closed around the kinematic plane: roll lag 0.5 s, airspeed lag 1 s, roll through
+// RollSetpoint (50 deg, 90 deg/s), nominal airspeed 15 m/s, maximum 20 m/s, minimum ground
+// speed 5 m/s (PX4 defaults), guidance at 50 Hz. Bounds stated beside each check.
+#include <cmath>
+#include <limits>
+
+#include <catch2/catch.hpp>
+
+#include "law_runner.hpp"
+#include "support/no_alloc.hpp"
+
+using namespace leeway;
+using leeway::test::KinematicPlane;
+using leeway::test::NpfgRun;
+
+namespace {
+
+template <class S>
+LinePath<S> north_line() {
+  LinePath<S> line;
+  line.a = Vector2<S>(S(0), S(0));
+  line.b = Vector2<S>(S(1000), S(0));
+  return line;
+}
+
+template <class S>
+OrbitPath<S> orbit150() {
+  OrbitPath<S> o;
+  o.center = Vector2<S>(S(0), S(0));
+  o.radius = S(150);
+  o.direction = 1;
+  return o;
+}
+
+KinematicPlane plane(double east, double heading, double wn, double we) {
+  KinematicPlane p;
+  p.east = east;
+  p.heading = heading;
+  p.airspeed = 15.0;
+  p.wind = Vector2<double>(wn, we);
+  return p;
+}
+
+}  // namespace
+
+TEMPLATE_TEST_CASE("NPFG known answers: bound, look-ahead, triangle, heading loop", "[guidance][npfg]", float,
+                   double) {
+  using S = TestType;
+  using V = Vector2<S>;
+  Npfg<S> npfg;
+  NpfgCourse<S> c;
+  PathPoint<S> pp;
+  pp.tangent = V(S(1), S(0));
+  // Flying north at 15 m/s in calm air: e_b = 15 x 10 x 0.7 = 105 m.
+  pp.cross_track = S(0);
+  REQUIRE_NO_ALLOCATION({ REQUIRE(npfg.guide(pp, V(S(15), S(0)), V(S(0), S(0)), c) == Status::ok); });
+  CHECK(double(c.track_error_bound) == Approx(105.0).epsilon(1e-6));
+  CHECK(double(c.course_command()) == Approx(0.0).margin(1e-7));  // on track: along the tangent
+  CHECK(double(c.track_proximity) == Approx(1.0).epsilon(1e-6));
+  // Half the bound to the right: look-ahead (pi/2)(1/2)^2 = pi/8 from the normal, so the
+  // course is -(pi/2 - pi/8) = -3 pi / 8 (toward the path, on the left).
+  pp.cross_track = S(52.5);
+  REQUIRE(npfg.guide(pp, V(S(15), S(0)), V(S(0), S(0)), c) == Status::ok);
+  CHECK(double(c.look_ahead_angle) == Approx(3.14159265358979 / 8.0).epsilon(1e-5));
+  CHECK(double(c.course_command()) == Approx(-3.0 * 3.14159265358979 / 8.0).epsilon(1e-5));
+  // Beyond the bound: straight at the path.
+  pp.cross_track = S(-300);
+  REQUIRE(npfg.guide(pp, V(S(15), S(0)), V(S(0), S(0)), c) == Status::ok);
+  CHECK(double(c.course_command()) == Approx(3.14159265358979 / 2.0).epsilon(1e-6));
+  CHECK(double(c.track_proximity) == Approx(0.0).margin(1e-12));
+  // Period lower bound: roll time constant 2 s gives pi x 2 / 0.7 x 1.5 = 13.46 s > 10 s.
+  typename Npfg<S>::Params p;
+  p.roll_time_constant = S(2);
+  REQUIRE(npfg.set_params(p) == Status::ok);
+  pp.cross_track = S(0);
+  REQUIRE(npfg.guide(pp, V(S(15), S(0)), V(S(0), S(0)), c) == Status::ok);
+  CHECK(double(c.adapted_period) == Approx(3.14159265358979 * 2.0 / 0.7 * 1.5).epsilon(1e-5));
+  REQUIRE(npfg.set_params(typename Npfg<S>::Params{}) == Status::ok);
+  REQUIRE(npfg.guide(pp, V(S(15), S(0)), V(S(0), S(0)), c) == Status::ok);
+  CHECK(double(c.adapted_period) == Approx(10.0).epsilon(1e-6));  // 0.5 s: bound 3.37 s < 10 s
+
+  // Period bounds on a curve in wind. Clockwise orbit of 30 m, on the circle north of the
+  // centre (tangent east), airspeed 20 m/s east, wind 15 m/s east (along the tangent: on-track
+  // feasibility 1): wind factor 2 (1 - sqrt(1 - 15/20)) = 1, turn rate 20/30 rad/s.
+  // Upper bound 4 pi 0.7 / (2/3) = 13.19 s: with a 30 s period the adapted period is 13.19 s.
+  // With a 2 s roll time constant the curved lower bound 4 pi 2 0.7 x 1.5 = 26.39 s wins.
+  {
+    PathPoint<S> op;
+    OrbitPath<S> small;
+    small.radius = S(30);
+    REQUIRE(small.evaluate(V(S(30), S(0)), op) == Status::ok);
+    typename Npfg<S>::Params q;
+    q.period = S(30);
+    REQUIRE(npfg.set_params(q) == Status::ok);
+    REQUIRE(npfg.guide(op, V(S(0), S(35)), V(S(0), S(15)), c) == Status::ok);
+    CHECK(double(c.adapted_period) == Approx(4.0 * 3.14159265358979 * 0.7 / (20.0 / 30.0)).epsilon(1e-4));
+    q.period = S(10);
+    q.roll_time_constant = S(2);
+    REQUIRE(npfg.set_params(q) == Status::ok);
+    REQUIRE(npfg.guide(op, V(S(0), S(35)), V(S(0), S(15)), c) == Status::ok);
+    CHECK(double(c.adapted_period) == Approx(4.0 * 3.14159265358979 * 2.0 * 0.7 * 1.5).epsilon(1e-4));
+    // Curvature feed-forward on the circle: V_a x (1 + w_along / V_a) x V_g,tangent / r
+    // = 20 x 1.75 x 35 / 30 = 40.83 m/s^2 (the ground-relative centripetal V_g^2 / r).
+    CHECK(double(c.lateral_accel_ff) == Approx(35.0 * 35.0 / 30.0).epsilon(1e-4));
+    REQUIRE(npfg.set_params(typename Npfg<S>::Params{}) == Status::ok);
+  }
+
+  // Stage 2. Excess wind: course north, wind 18.4 m/s toward the west. The airspeed that keeps
+  // 5 m/s forward is sqrt(5^2 + 18.4^2) = 19.067 m/s (< 20 m/s), heading into the wind by
+  // asin(18.4 / 19.067) = 74.8 deg (east of north).
+  NpfgHeading<S> h;
+  REQUIRE_NO_ALLOCATION({ REQUIRE(npfg.course_to_heading(S(0), V(S(0), S(-18.4)), h) == Status::ok); });
+  CHECK(double(h.airspeed_reference) == Approx(std::sqrt(25.0 + 18.4 * 18.4)).epsilon(1e-5));
+  CHECK(double(h.heading_command()) == Approx(std::asin(18.4 / std::sqrt(25.0 + 18.4 * 18.4))).epsilon(1e-4));
+  CHECK(h.feasible);
+  // Calm: nominal airspeed, heading = course.
+  REQUIRE(npfg.course_to_heading(S(1), V(S(0), S(0)), h) == Status::ok);
+  CHECK(double(h.airspeed_reference) == Approx(15.0));
+  CHECK(double(h.heading_command()) == Approx(1.0).epsilon(1e-6));
+  // Head wind 25 m/s: even 20 m/s cannot make way; infeasible, nose into the wind at 20 m/s.
+  REQUIRE(npfg.course_to_heading(S(0), V(S(-25), S(0)), h) == Status::ok);
+  CHECK_FALSE(h.feasible);
+  CHECK(double(h.airspeed_reference) == Approx(20.0));
+  CHECK(double(h.heading_command()) == Approx(0.0).margin(1e-6));
+  // Stage 3: 10 deg heading error at 15 m/s: (4 pi 0.7 / 10) x 15 x sin 10 deg = 2.2912 m/s^2.
+  S a = S(0);
+  REQUIRE(npfg.heading_to_lateral_accel(deg_to_rad(S(10)), S(0), S(15), S(10), a) == Status::ok);
+  CHECK(double(a) == Approx(4.0 * 3.14159265358979 * 0.7 / 10.0 * 15.0 * std::sin(0.174532925)).epsilon(1e-5));
+  REQUIRE(npfg.heading_to_lateral_accel(deg_to_rad(S(-120)), S(0), S(15), S(10), a) == Status::ok);
+  CHECK(double(a) == Approx(-4.0 * 3.14159265358979 * 0.7 / 10.0 * 15.0).epsilon(1e-5));  // held at max
+
+  // Rejections leave the output untouched.
+  NpfgOutput<S> o;
+  o.lateral_accel = S(7);
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  CHECK(npfg.update_line(V(S(0), S(0)), V(nan, S(0)), S(0), S(15), north_line<S>(), V(S(0), S(0)), true, o) ==
+        Status::rejected_non_finite);
+  CHECK(npfg.update_line(V(S(0), S(0)), V(S(15), S(0)), S(0), S(0), north_line<S>(), V(S(0), S(0)), true, o) ==
+        Status::rejected_out_of_range);
+  CHECK(npfg.update_orbit(V(S(0), S(0)), V(S(15), S(0)), S(0), S(15), orbit150<S>(), V(S(0), S(0)), true, o) ==
+        Status::degenerate_geometry);
+  CHECK(npfg.update_line(V(S(0), S(0)), V(S(0), S(0)), S(0), S(15), north_line<S>(), V(S(0), S(0)), false, o) ==
+        Status::rejected_out_of_range);  // fallback needs a ground course
+  CHECK(o.lateral_accel == S(7));
+  p.damping = S(1.5);
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+  p.damping = S(0.7);
+  p.airspeed_max = S(10);
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+}
+
+TEMPLATE_TEST_CASE("NPFG converges to a line and an orbit from 150 m off", "[guidance][npfg]", float, double) {
+  using S = TestType;
+  NpfgRun line, orbit, orbit_wind;
+  REQUIRE_NO_ALLOCATION({
+    line = leeway::test::fly_npfg<S, false>(plane(150.0, 0.0, 0.0, 0.0), north_line<S>(), orbit150<S>(),
+                                            Vector2<double>::Zero(), true, 150.0, 3.0);
+    orbit = leeway::test::fly_npfg<S, true>(plane(300.0, 3.14159265, 0.0, 0.0), north_line<S>(), orbit150<S>(),
+                                            Vector2<double>::Zero(), true, 200.0, 3.0);
+    orbit_wind = leeway::test::fly_npfg<S, true>(plane(300.0, 3.14159265, 3.0, -4.0), north_line<S>(),
+                                                 orbit150<S>(), Vector2<double>(3.0, -4.0), true, 300.0, 3.0);
+  });
+  REQUIRE_FALSE(line.m.failed);
+  REQUIRE_FALSE(orbit.m.failed);
+  REQUIRE_FALSE(orbit_wind.m.failed);
+  CAPTURE(line.m.overshoot, line.m.settling_time, orbit.m.overshoot, orbit.m.settling_time,
+          orbit_wind.m.max_late_error);
+  // Beyond e_b = 105 m the bearing points straight at the line (90 deg intercept, 45 m at
+  // 15 m/s: 3 s); inside, the look-ahead law behaves like a second-order loop of period 10 s,
+  // damping 0.7 (overshoot 4.6 % of the error at the entry of its near-linear region, a few
+  // tens of metres): bound 3 m (2 % of 150 m). Settling to 3 m within about one period after
+  // the approach: bound 25 s. Measured: line 1.05 m / 12.5 s; orbit 0.61 m / 12.9 s.
+  CHECK(line.m.overshoot < 3.0);
+  CHECK(line.m.settling_time < 25.0);
+  CHECK(line.m.max_late_error < 0.05);
+  CHECK(orbit.m.overshoot < 3.0);
+  CHECK(orbit.m.settling_time < 25.0);
+  CHECK(orbit.m.max_late_error < 0.05);  // the curvature feed-forward holds the circle exactly
+  // Orbit in 5 m/s of wind (0.33 x airspeed) with the true wind: the feed-forward and the
+  // triangle leave only the roll-lag error of the changing turn rate. Measured 0.15 m; bound 0.5 m.
+  CHECK(orbit_wind.m.max_late_error < 0.5);
+}
+
+TEMPLATE_TEST_CASE("NPFG in excess wind raises the airspeed reference and holds the line; L1 cannot",
+                   "[guidance][npfg][l1]", float, double) {
+  using S = TestType;
+  // Line north; wind 18.4 m/s toward the west (pure crosswind, 1.23 x the 15 m/s nominal
+  // airspeed); true wind given. From on the line, and from 150 m either side.
+  for (double east : {0.0, 150.0, -150.0}) {
+    NpfgRun r;
+    REQUIRE_NO_ALLOCATION({
+      r = leeway::test::fly_npfg<S, false>(plane(east, 1.3, 0.0, -18.4), north_line<S>(), orbit150<S>(),
+                                           Vector2<double>(0.0, -18.4), true, 300.0, 3.0);
+    });
+    CAPTURE(east, r.m.max_late_error, r.airspeed_ref_late, r.min_ground_speed_late, r.m.settling_time);
+    REQUIRE_FALSE(r.m.failed);
+    // Reference = sqrt(5^2 + 18.4^2) = 19.07 m/s (within the 20 m/s maximum), ground speed
+    // 5 m/s along the line, steady error 0 (measured 0.000 m); bound 0.1 m.
+    CHECK(r.airspeed_ref_late == Approx(std::sqrt(25.0 + 18.4 * 18.4)).epsilon(1e-4));
+    CHECK(r.min_ground_speed_late > 4.95);
+    CHECK(r.m.max_late_error < 0.1);
+  }
+  // L1 at a fixed 15 m/s cannot: the crosswind exceeds the airspeed, so no heading keeps the
+  // aircraft on the line. Measured: 4.0 km off after 300 s (the error grows without bound).
+  leeway::test::ResponseMetrics l1;
+  REQUIRE_NO_ALLOCATION({
+    l1 = leeway::test::fly<S, false>(leeway::test::Law::l1, plane(0.0, 1.3, 0.0, -18.4), north_line<S>(),
+                                     orbit150<S>(), Vector2<double>::Zero(), 300.0, 3.0);
+  });
+  CAPTURE(l1.final_error);
+  REQUIRE_FALSE(l1.failed);
+  CHECK(l1.final_error > 1000.0);  // at least the 3.4 m/s net drift x 300 s
+}
+
+TEMPLATE_TEST_CASE("NPFG in a head wind of 0.9 x airspeed keeps a positive ground speed", "[guidance][npfg]", float,
+                   double) {
+  using S = TestType;
+  // 13.5 m/s straight against the northbound line: at 15 m/s the ground speed would be 1.5 m/s;
+  // the reference rises to 13.5 + 5 = 18.5 m/s for the 5 m/s minimum ground speed.
+  NpfgRun r;
+  REQUIRE_NO_ALLOCATION({
+    r = leeway::test::fly_npfg<S, false>(plane(50.0, 0.0, -13.5, 0.0), north_line<S>(), orbit150<S>(),
+                                         Vector2<double>(-13.5, 0.0), true, 300.0, 3.0);
+  });
+  CAPTURE(r.airspeed_ref_late, r.min_ground_speed_late, r.m.max_late_error);
+  REQUIRE_FALSE(r.m.failed);
+  CHECK(r.airspeed_ref_late == Approx(18.5).epsilon(1e-4));
+  CHECK(r.min_ground_speed_late > 4.95);
+  CHECK(r.m.max_late_error < 0.1);
+}
+
+TEMPLATE_TEST_CASE("NPFG with a wrong wind estimate, and without one", "[guidance][npfg]", float, double) {
+  using S = TestType;
+  // True wind 8 m/s toward the east across the northbound line. An estimate 5 m/s short across
+  // the track makes the heading stage under-crab; the position loop balances it where the
+  // bearing's angle from the track, about pi e / e_b, equals the course error dw / V_g:
+  // e = dw period damping / pi = 5 x 10 x 0.7 / pi = 11.1 m. Measured 11.34 m, constant (no
+  // divergence). An estimate 5 m/s off along the track costs no cross-track error. Without a
+  // wind estimate the fallback closes on the course over ground: no steady error either.
+  const KinematicPlane start = plane(0.0, -0.5, 0.0, 8.0);
+  NpfgRun cross_short, cross_long, along, none;
+  REQUIRE_NO_ALLOCATION({
+    cross_short = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 3.0),
+                                                   true, 300.0, 3.0);
+    cross_long = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 13.0),
+                                                  true, 300.0, 3.0);
+    along = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(5.0, 8.0), true,
+                                             300.0, 3.0);
+    none = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 8.0), false,
+                                            300.0, 3.0);
+  });
+  CAPTURE(cross_short.mean_late_error, cross_long.mean_late_error, along.m.max_late_error, none.m.max_late_error);
+  REQUIRE_FALSE(cross_short.m.failed);
+  REQUIRE_FALSE(cross_long.m.failed);
+  REQUIRE_FALSE(along.m.failed);
+  REQUIRE_FALSE(none.m.failed);
+  const double predicted = 5.0 * 10.0 * 0.7 / 3.14159265358979;
+  // Under-estimated crosswind (toward the east): the aircraft sits downwind, right of track.
+  CHECK(cross_short.mean_late_error == Approx(predicted).epsilon(0.05));
+  CHECK(cross_long.mean_late_error == Approx(-predicted).epsilon(0.05));
+  // Steady, not drifting: the last quarter stays within 1 cm of its mean.
+  CHECK(cross_short.m.max_late_error - std::abs(cross_short.mean_late_error) < 0.01);
+  CHECK(along.m.max_late_error < 0.05);
+  CHECK(none.m.max_late_error < 0.05);
+  CHECK(none.airspeed_ref_late == Approx(15.0));
+}
