@@ -51,7 +51,7 @@ WindSource parse_wind_source(const std::string& s) {
 }
 
 const std::vector<GuidanceLaw>& all_guidance_laws() {
-  static const std::vector<GuidanceLaw> v{GuidanceLaw::l1, GuidanceLaw::vector_field};
+  static const std::vector<GuidanceLaw> v{GuidanceLaw::l1, GuidanceLaw::vector_field, GuidanceLaw::npfg};
   return v;
 }
 
@@ -82,6 +82,8 @@ RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log
   ap_params.altitude = sc.altitude;
   ap_params.heading.roll.roll_limit = sc.plant.aircraft.roll_limit;
   ap_params.roll.roll_limit = sc.plant.aircraft.roll_limit;
+  ap_params.npfg.roll_limit = sc.plant.aircraft.roll_limit;
+  ap_params.npfg.airspeed_max = sc.plant.aircraft.airspeed_max;
   LoopAutopilot ap;
   if (ap.set_params(ap_params) != Status::ok) throw std::logic_error("invalid autopilot parameters");
   if (ap.set_mission(sc.mission) != Status::ok) throw std::logic_error("scenario " + sc.name + ": empty mission");

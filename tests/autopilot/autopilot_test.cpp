@@ -52,7 +52,7 @@ TEMPLATE_TEST_CASE("autopilot step: on a line in crosswind with ideal data, each
   using S = TestType;
   // A point-mass coordinated-turn aircraft with a 0.5 s roll lag, 16 m/s, starting 50 m right
   // of a line to the north, in a 5 m/s wind toward the east; ideal sensors, the oracle wind.
-  for (GuidanceLaw law : {GuidanceLaw::l1, GuidanceLaw::vector_field}) {
+  for (GuidanceLaw law : {GuidanceLaw::l1, GuidanceLaw::vector_field, GuidanceLaw::npfg}) {
     Autopilot<S, 8> ap;
     typename Autopilot<S, 8>::Params p;
     p.guidance = law;

@@ -20,13 +20,14 @@ TEST_CASE("gentle with the oracle wind: straight-leg deviation bounds", "[loop]"
   // With the true wind handed in, what is left is the guidance law, the turbulence and the
   // GNSS (1 m sigma wandering bias per axis: a floor near 0.8 m against the true position).
   // Measured over seeds 101-108 (mean / worst seed): L1 1.38 / 1.74 m, vector field
-  // 1.86 / 2.33 m. Bounds keep about 20% margin: mean below 1.7 / 2.2 m, every seed below
-  // 2.2 / 2.8 m.
+  // 1.86 / 2.33 m, NPFG 1.24 / 1.61 m. Bounds keep about 20% margin: mean below 1.7 / 2.2 /
+  // 1.5 m, every seed below 2.2 / 2.8 / 2.0 m.
   struct Bound {
     GuidanceLaw law;
     double mean, worst;
   };
-  for (const Bound b : {Bound{GuidanceLaw::l1, 1.7, 2.2}, Bound{GuidanceLaw::vector_field, 2.2, 2.8}}) {
+  for (const Bound b : {Bound{GuidanceLaw::l1, 1.7, 2.2}, Bound{GuidanceLaw::vector_field, 2.2, 2.8},
+                        Bound{GuidanceLaw::npfg, 1.5, 2.0}}) {
     const auto cells = run_cells({RunConfig{"gentle", b.law, WindSource::oracle, kFirstSeed}}, kSeeds, kFirstSeed, 2);
     const CellResult& c = cells.front();
     INFO(to_string(b.law) << ": mean " << c.deviation_true.mean);
@@ -61,8 +62,8 @@ TEST_CASE("a 10 s GNSS outage is flown on dead reckoning within a stated distanc
   // seed). The position filter dead-reckons on air velocity + wind + its last velocity
   // correction. Bound: the true deviation from 200 s to 230 s stays below 10 m with the oracle
   // wind on each of seeds 101-108 (measured: 2.7-7.0 m). Without a wind estimate (a 4 m/s
-  // error over 10 s) it exceeds 10 m on most seeds (measured: 6 of 8 above 13 m), which shows
-  // the bound is not trivially met.
+  // error over 10 s) it exceeds 10 m on most seeds (measured: 7 of 8), which shows the bound
+  // is not trivially met.
   Scenario sc = make_scenario("gentle");
   sc.plant.sensors.faults.gnss_outage = true;
   sc.plant.sensors.faults.gnss_outage_start = 200;

@@ -19,6 +19,7 @@
 #include "leeway/core/status.hpp"
 #include "leeway/core/velocity_triangle.hpp"
 #include "leeway/guidance/l1_guidance.hpp"
+#include "leeway/guidance/npfg.hpp"
 #include "leeway/guidance/path.hpp"
 #include "leeway/guidance/survey.hpp"
 #include "leeway/guidance/vector_field.hpp"
@@ -29,6 +30,7 @@ namespace leeway {
 enum class GuidanceLaw : std::uint8_t {
   l1,            ///< L1 on ground velocity (needs no wind)
   vector_field,  ///< course field + course-to-heading through the wind triangle
+  npfg,          ///< PX4's NPFG: course, course-to-heading with airspeed reference, heading loop
 };
 
 /// Where the published wind estimate comes from.
@@ -43,6 +45,7 @@ constexpr const char* to_string(GuidanceLaw g) noexcept {
   switch (g) {
     case GuidanceLaw::l1: return "l1";
     case GuidanceLaw::vector_field: return "vector_field";
+    case GuidanceLaw::npfg: return "npfg";
   }
   return "unknown";
 }
@@ -113,6 +116,7 @@ class Autopilot {
     Scalar max_dt{Scalar(0.5)};       ///< longest accepted step [s]
     typename L1Guidance<Scalar>::Params l1{};
     typename VectorFieldGuidance<Scalar>::Params vector_field{};
+    typename Npfg<Scalar>::Params npfg{};  ///< airspeed_nominal is set from cruise_airspeed
     typename HeadingHold<Scalar>::Params heading{};
     typename RollSetpoint<Scalar>::Params roll{};  ///< L1's lateral-acceleration -> roll stage
     typename AltitudeHold<Scalar>::Params altitude_hold{};
@@ -120,8 +124,14 @@ class Autopilot {
     bool valid() const noexcept {
       return all_finite(cruise_airspeed, altitude, triangle_time_constant, min_airspeed, max_dt) &&
              cruise_airspeed > Scalar(0) && triangle_time_constant > Scalar(0) && min_airspeed >= Scalar(0) &&
-             max_dt > Scalar(0) && l1.valid() && vector_field.valid() && heading.valid() && roll.valid() &&
+             max_dt > Scalar(0) && l1.valid() && vector_field.valid() && npfg_params().valid() && heading.valid() && roll.valid() &&
              altitude_hold.valid() && position.valid();
+    }
+    /// The NPFG parameters as used: nominal airspeed = cruise airspeed.
+    typename Npfg<Scalar>::Params npfg_params() const noexcept {
+      typename Npfg<Scalar>::Params n = npfg;
+      n.airspeed_nominal = cruise_airspeed;
+      return n;
     }
   };
 
@@ -131,6 +141,7 @@ class Autopilot {
     if (!p.valid()) return Status::invalid_params;
     (void)l1_.set_params(p.l1);
     (void)vf_.set_params(p.vector_field);
+    (void)npfg_.set_params(p.npfg_params());
     (void)heading_.set_params(p.heading);
     (void)roll_.set_params(p.roll);
     (void)alt_.set_params(p.altitude_hold);
@@ -144,6 +155,7 @@ class Autopilot {
   [[nodiscard]] Status set_mission(const Plan& plan) noexcept {
     if (plan.count <= 0) return Status::degenerate_geometry;
     plan_ = plan;
+    airspeed_command_ = params_.cruise_airspeed;
     segment_ = 0;
     time_in_segment_ = Scalar(0);
     finished_ = false;
@@ -200,15 +212,19 @@ class Autopilot {
 
     // 4. Guidance and holds.
     Scalar roll = roll_command_;
-    out.guidance_status = guide(p, v, heading, horizontal_airspeed, dt, roll, out);
-    if (out.guidance_status == Status::ok) roll_command_ = roll;
+    Scalar airspeed_ref = params_.cruise_airspeed;
+    out.guidance_status = guide(p, v, heading, horizontal_airspeed, dt, roll, airspeed_ref, out);
+    if (out.guidance_status == Status::ok) {
+      roll_command_ = roll;
+      airspeed_command_ = airspeed_ref;
+    }
     const Scalar altitude = in.baro_valid ? in.baro_altitude : -in.gnss_position(2);
     AltitudeHoldOutput<Scalar> ah;
     if (alt_.update(params_.altitude, altitude, Scalar(0), wind_(2), ah) == Status::ok) climb_command_ = ah.climb_rate_air;
 
     out.roll = roll_command_;
     out.climb_rate = climb_command_;
-    out.airspeed = params_.cruise_airspeed;
+    out.airspeed = airspeed_command_;
     out.position = p;
     out.velocity = v;
     out.segment = segment_;
@@ -274,7 +290,7 @@ class Autopilot {
   }
 
   Status guide(const Vector2<Scalar>& p, const Vector2<Scalar>& v, Scalar heading, Scalar horizontal_airspeed,
-               Scalar dt, Scalar& roll, Output& out) noexcept {
+               Scalar dt, Scalar& roll, Scalar& airspeed_ref, Output& out) noexcept {
     const SurveySegment<Scalar>& s = plan_.segments[segment_];
     const bool line = s.kind == SurveySegment<Scalar>::Kind::line;
     const Vector2<Scalar> wind2 = wind_.template head<2>();
@@ -286,6 +302,17 @@ class Autopilot {
       const Scalar vg = v.norm();
       out.course_command = course_of(v) + (vg > Scalar(1) ? o.lateral_accel / vg * dt : Scalar(0));
       return roll_.from_lateral_accel(o.lateral_accel, dt, roll);
+    }
+    if (params_.guidance == GuidanceLaw::npfg) {
+      NpfgOutput<Scalar> o;
+      const bool wind_valid = params_.wind_source != WindSource::none;
+      const Status st = line ? npfg_.update_line(p, v, heading, horizontal_airspeed, s.line, wind2, wind_valid, o)
+                             : npfg_.update_orbit(p, v, heading, horizontal_airspeed, s.arc.orbit, wind2, wind_valid, o);
+      if (st != Status::ok) return st;
+      out.cross_track = o.course.cross_track;
+      out.course_command = o.course.course_command();
+      airspeed_ref = o.heading.airspeed_reference;
+      return roll_.from_roll(o.roll_setpoint, dt, roll);
     }
     VectorFieldOutput<Scalar> o;
     const Status st = line ? vf_.update_line(p, v, s.line, horizontal_airspeed, wind2, o)
@@ -303,6 +330,7 @@ class Autopilot {
   bool finished_{false};
   L1Guidance<Scalar> l1_{};
   VectorFieldGuidance<Scalar> vf_{};
+  Npfg<Scalar> npfg_{};
   HeadingHold<Scalar> heading_{};
   RollSetpoint<Scalar> roll_{};
   AltitudeHold<Scalar> alt_{};
@@ -311,6 +339,7 @@ class Autopilot {
   bool triangle_started_{false};
   Scalar roll_command_{0};
   Scalar climb_command_{0};
+  Scalar airspeed_command_{16};
 };
 
 }  // namespace leeway
