@@ -1,9 +1,7 @@
-// Heading (or course) hold: a first-order heading loop, turn rate = wrap(psi_c - psi) / tau plus
-// an optional rate feed-forward, turned into the roll of a coordinated turn,
-// roll = atan(V r / g), limited and slew-limited by RollSetpoint. Fed with the course over
-// ground and the ground speed it is a course hold. With a roll lag tau_r the loop is second
-// order with omega^2 = 1 / (tau tau_r) and damping 0.5 sqrt(tau / tau_r): tau = 2 s against
-// 0.5 s of roll lag gives damping 1.
+// Heading (or course) hold: turn rate = wrap(psi_c - psi) / tau + feed-forward, turned into the
+// coordinated-turn roll atan(V r / g) and limited by RollSetpoint. Fed with course and ground
+// speed it is a course hold. With a roll lag tau_r the loop has damping 0.5 sqrt(tau / tau_r):
+// tau = 2 s against 0.5 s gives 1.
 #pragma once
 
 #include <cmath>

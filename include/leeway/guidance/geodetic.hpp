@@ -1,11 +1,8 @@
-// Geodetic latitude / longitude / altitude to local NED about a reference point and back, so
-// real waypoints can be fed to the route: the azimuthal equidistant projection (Snyder, "Map
-// Projections: A Working Manual", USGS 1987, eqs. 25-2, 22-5, 20-14), as PX4's map_projection,
-// with the WGS-84 meridian and prime-vertical radii at the reference for north and east, and
-// down = -(altitude - reference altitude). Horizontal error against the exact WGS-84 tangent
-// plane (ECEF-based) stays below 0.25 m within 10 km (tests/guidance/geodetic_test.cpp); down is the
-// altitude difference, not the tangent-plane down, which differs by d^2 / (2 R) (7.9 m at 10 km).
-// Angles in radians; use double for sub-metre results (float resolves about 0.5 m at 50 deg).
+// Geodetic (WGS-84 lat/lon/alt, radians) to local NED about a reference and back: the azimuthal
+// equidistant projection (Snyder, USGS PP 1395, 1987, sec. 25) scaled by the meridian and
+// prime-vertical radii at the reference, down = -(alt - ref alt). Horizontal error against the
+// exact ECEF tangent plane: below 0.25 m at 10 km (tested); down ignores the d^2/(2R) curvature
+// drop (7.9 m at 10 km). Use double for sub-metre work (float resolves about 0.5 m).
 #pragma once
 
 #include <cmath>

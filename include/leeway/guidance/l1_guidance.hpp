@@ -1,10 +1,7 @@
-// L1 nonlinear guidance (Park, Deyst, How, "Performance and Lyapunov stability of a nonlinear
-// path-following guidance method", JGCD 30(6), 2007) in the form ArduPlane flies it
-// (AP_L1_Control): L1 = damping x period x V_g / pi, a = 4 damping^2 V_g^2 sin(eta) / L1,
-// eta = eta_1 (cross-track) + eta_2 (ground-velocity angle to the track), an optional
-// cross-track integrator, and for orbits a capture law blended with a PD on the radial error
-// plus the centripetal term. Works on ground velocity only: no wind estimate needed.
-// Lateral acceleration > 0 turns right. Cross-track positive right of track (path.hpp).
+// L1 nonlinear guidance (Park, Deyst, How, JGCD 30(6), 2007) as ArduPlane's AP_L1_Control flies
+// it: L1 = damping x period x V_g / pi, a = 4 damping^2 V_g^2 sin(eta) / L1, optional
+// cross-track integrator; orbits by capture plus a radial PD and the centripetal term. Ground
+// velocity only: no wind needed. a > 0 turns right; cross-track positive right of track.
 #pragma once
 
 #include <cmath>

@@ -1,13 +1,8 @@
-// Nonlinear path following guidance, NPFG (Stastny and Siegwart, "On Flying Backwards:
-// Preventing Run-away of Small, Low-speed, Fixed-wing UAVs in Strong Winds", IROS 2019;
-// Stastny, PhD thesis, ETH Zurich 2020, paper III), in the three stages of PX4's newer split:
-// (1) course command: track-error bound e_b = V_g x period x damping, look-ahead angle
-//     (pi/2)(1 - e/e_b)^2, bearing feasibility, period adaptation and the curvature
-//     feed-forward; (2) course to heading through the wind triangle, which also sets the
-//     airspeed reference that keeps a minimum forward ground speed, up to a maximum airspeed;
-// (3) the heading loop, a = (4 pi damping / period) V_a sin(heading error).
-// Conventions: NED, wind = velocity of the air (blowing toward), cross-track positive right of
-// track, curvature > 0 turning right, lateral acceleration > 0 turns right.
+// NPFG (Stastny and Siegwart, IROS 2019; Stastny, PhD thesis ETH 2020) in PX4's newer split:
+// (1) course command: e_b = V_g period damping, look-ahead (pi/2)(1 - e/e_b)^2, feasibility,
+// period bounds, curvature feed-forward; (2) course to heading through the wind triangle with
+// the airspeed reference that keeps a minimum ground speed; (3) heading loop
+// a = (4 pi damping / period) V_a sin(error). NED; wind blows toward; a > 0 and curvature > 0 right.
 #pragma once
 
 #include <cmath>

@@ -1,10 +1,8 @@
-// Survey ("lawnmower") route generator for aerial photography: parallel lines at a given
-// spacing and heading across a convex polygon (or a rectangle), flown alternately, joined by
-// turn-arounds that never turn tighter than R_min = V^2 / (g tan(bank limit)): for a spacing
-// d >= 2 R_min a quarter turn, a straight and a quarter turn; for d < 2 R_min a "bulb" turn (a
-// turn away by acos(d / 2R), then a turn toward the next line by pi + acos(d / 2R), both of
-// radius R_min). Lines are centred so that no point of the polygon is farther than d / 2
-// from one, and each spans the polygon over its band of width d. Output: a sequence of line and arc segments, continuous in position and tangent.
+// Survey ("lawnmower") planner: parallel lines at a spacing and heading across a convex polygon
+// or rectangle, centred so no point is farther than spacing/2 from a line, flown alternately and
+// joined by turn-arounds never tighter than R_min = V^2 / (g tan bank): quarter-straight-quarter
+// for d >= 2 R_min, else a "bulb" turn (away by acos(d/2R), back by pi + acos(d/2R)).
+// Output: line and arc segments, continuous in position and tangent.
 #pragma once
 
 #include <cmath>

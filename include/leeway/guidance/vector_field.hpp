@@ -1,9 +1,7 @@
-// Vector-field path following (Nelson, Barber, McLain, Beard, "Vector field path following for
-// miniature air vehicles", IEEE T-RO 23(3), 2007; Beard and McLain, "Small Unmanned Aircraft",
-// 2012, eqs. 10.8 and 10.14): a commanded course from the cross-track (line) or radial (orbit)
-// error, its rate along the motion as a feed-forward, and through the core velocity triangle
-// the heading that flies that course at the given airspeed in the given wind (north, east,
-// blowing toward). Cross-track positive right of track; courses from north, clockwise.
+// Vector-field path following (Nelson, Barber, McLain, Beard, IEEE T-RO 23(3), 2007; Beard and
+// McLain, "Small Unmanned Aircraft", 2012, eqs. 10.8, 10.14): a course command for lines and
+// orbits, its rate as a feed-forward, and through the core velocity triangle the heading that
+// flies it in the given wind (north, east, blowing toward). Cross-track positive right of track.
 #pragma once
 
 #include <cmath>
