@@ -56,7 +56,8 @@ const std::vector<GuidanceLaw>& all_guidance_laws() {
 }
 
 const std::vector<WindSource>& all_wind_sources() {
-  static const std::vector<WindSource> v{WindSource::none, WindSource::triangle, WindSource::oracle};
+  static const std::vector<WindSource> v{WindSource::none, WindSource::triangle, WindSource::tracker_paper,
+                                         WindSource::tracker_engineered, WindSource::oracle};
   return v;
 }
 
@@ -84,6 +85,7 @@ RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log
   ap_params.roll.roll_limit = sc.plant.aircraft.roll_limit;
   ap_params.npfg.roll_limit = sc.plant.aircraft.roll_limit;
   ap_params.npfg.airspeed_max = sc.plant.aircraft.airspeed_max;
+  if (cfg.adjust) cfg.adjust(ap_params);
   LoopAutopilot ap;
   if (ap.set_params(ap_params) != Status::ok) throw std::logic_error("invalid autopilot parameters");
   if (ap.set_mission(sc.mission) != Status::ok) throw std::logic_error("scenario " + sc.name + ": empty mission");

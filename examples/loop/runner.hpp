@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -12,11 +13,11 @@
 
 namespace leeway::loop {
 
-using LoopAutopilot = Autopilot<double, kMaxSegments>;
-
 /// The baseline of the paper's claim: what stock PX4 flies (an air-data wind estimator on the
 /// same guidance law).
 constexpr WindSource kBaselineWindSource = WindSource::triangle;
+
+using LoopAutopilot = Autopilot<double, kMaxSegments>;
 
 /// One run to make.
 struct RunConfig {
@@ -24,6 +25,9 @@ struct RunConfig {
   GuidanceLaw guidance = GuidanceLaw::vector_field;
   WindSource wind = WindSource::triangle;
   std::uint64_t seed = 1;
+  /// Optional change to the autopilot's parameters after the scenario has set them (studies,
+  /// tests); empty for the benchmark, which flies every configuration with the same gains.
+  std::function<void(LoopAutopilot::Params&)> adjust{};
 };
 
 /// Statistics of one error signal.

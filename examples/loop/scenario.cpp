@@ -44,7 +44,8 @@ void light_turbulence(Scenario& s) {
 }  // namespace
 
 const std::vector<std::string>& scenario_names() {
-  static const std::vector<std::string> names{"gentle", "strong", "crosswind", "excess", "pitot-blocked", "gnss-outage"};
+  static const std::vector<std::string> names{"gentle",      "strong",         "crosswind", "excess",
+                                              "pitot-blocked", "gnss-outage", "biased-sensors", "no-pitot"};
   return names;
 }
 
@@ -112,6 +113,24 @@ Scenario make_scenario(const std::string& name) {
     s.plant.sensors.faults.gnss_outage = true;
     s.plant.sensors.faults.gnss_outage_start = 240;
     s.plant.sensors.faults.gnss_outage_end = 270;
+    return s;
+  }
+  if (name == "biased-sensors") {
+    // gentle, with the non-zero-mean errors the paper says Kalman filters cope with badly: a
+    // 5 deg heading bias (magnetometer) and a 10% airspeed scale error (Pitot installation).
+    Scenario s = make_scenario("gentle");
+    s.name = name;
+    s.description = "gentle, with a 5 deg heading bias and a 10% airspeed scale error";
+    s.plant.sensors.attitude.yaw_bias = deg_to_rad(5.0);
+    s.plant.sensors.pitot.scale_error = 0.10;
+    return s;
+  }
+  if (name == "no-pitot") {
+    // gentle, flown by an aircraft without an airspeed sensor (GNSS, attitude, baro only).
+    Scenario s = make_scenario("gentle");
+    s.name = name;
+    s.description = "gentle, with no airspeed sensor on board";
+    s.has_pitot = false;
     return s;
   }
   throw std::invalid_argument("unknown scenario '" + name + "'");

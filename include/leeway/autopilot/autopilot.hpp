@@ -23,6 +23,7 @@
 #include "leeway/guidance/path.hpp"
 #include "leeway/guidance/survey.hpp"
 #include "leeway/guidance/vector_field.hpp"
+#include "leeway/wind/spsa_wind_tracker.hpp"
 
 namespace leeway {
 
@@ -37,6 +38,8 @@ enum class GuidanceLaw : std::uint8_t {
 enum class WindSource : std::uint8_t {
   none,      ///< zero wind
   triangle,  ///< 2-D triangle (GNSS velocity - airspeed along heading), low-passed
+  tracker_paper,       ///< the SPSA wind tracker, section 4.3.2 as printed
+  tracker_engineered,  ///< the SPSA wind tracker on the measured model mismatch
   oracle,    ///< the true wind, handed in by the simulation: the bound on any estimate
 };
 
@@ -55,6 +58,8 @@ constexpr const char* to_string(WindSource w) noexcept {
   switch (w) {
     case WindSource::none: return "none";
     case WindSource::triangle: return "triangle";
+    case WindSource::tracker_paper: return "tracker_paper";
+    case WindSource::tracker_engineered: return "tracker_engineered";
     case WindSource::oracle: return "oracle";
   }
   return "unknown";
@@ -121,11 +126,12 @@ class Autopilot {
     typename RollSetpoint<Scalar>::Params roll{};  ///< L1's lateral-acceleration -> roll stage
     typename AltitudeHold<Scalar>::Params altitude_hold{};
     typename PositionFilter<Scalar>::Params position{};
+    typename SpsaWindTracker<Scalar>::Params tracker{};  ///< form set from wind_source
     bool valid() const noexcept {
       return all_finite(cruise_airspeed, altitude, triangle_time_constant, min_airspeed, max_dt) &&
              cruise_airspeed > Scalar(0) && triangle_time_constant > Scalar(0) && min_airspeed >= Scalar(0) &&
              max_dt > Scalar(0) && l1.valid() && vector_field.valid() && npfg_params().valid() && heading.valid() && roll.valid() &&
-             altitude_hold.valid() && position.valid();
+             altitude_hold.valid() && position.valid() && tracker.valid();
     }
     /// The NPFG parameters as used: nominal airspeed = cruise airspeed.
     typename Npfg<Scalar>::Params npfg_params() const noexcept {
@@ -146,6 +152,10 @@ class Autopilot {
     (void)roll_.set_params(p.roll);
     (void)alt_.set_params(p.altitude_hold);
     (void)position_.set_params(p.position);
+    typename SpsaWindTracker<Scalar>::Params tp = p.tracker;
+    tp.form = p.wind_source == WindSource::tracker_paper ? TrackerForm::paper : TrackerForm::engineered;
+    tp.engineered.nominal_airspeed = p.cruise_airspeed;
+    (void)tracker_.set_params(tp);
     params_ = p;
     return Status::ok;
   }
@@ -178,14 +188,18 @@ class Autopilot {
                     in.gnss_velocity, in.gnss_age, in.airspeed, in.baro_altitude, in.oracle_wind))
       return Status::rejected_non_finite;
 
-    const Scalar heading = in.attitude.yaw;
     const bool have_airspeed = in.airspeed_valid && in.airspeed > params_.min_airspeed;
-    const Scalar airspeed = have_airspeed ? in.airspeed : params_.cruise_airspeed;
-    const Scalar horizontal_airspeed = airspeed * std::cos(in.attitude.pitch);
+    const Scalar measured_airspeed = have_airspeed ? in.airspeed : params_.cruise_airspeed;
 
-    // 1. Wind source.
-    out.wind_status = update_wind(in, heading, have_airspeed, horizontal_airspeed, dt);
+    // 1. Wind source. A source that also estimates the air data (the engineered tracker's
+    // airspeed scale, heading bias, or airspeed without a sensor) corrects them for the rest.
+    out.wind_status = update_wind(in, in.attitude.yaw, have_airspeed,
+                                  measured_airspeed * std::cos(in.attitude.pitch), dt);
     out.wind = wind_;
+    const Scalar heading = wrap_pi(in.attitude.yaw + heading_bias_);
+    const Scalar airspeed = have_airspeed ? airspeed_scale_ * in.airspeed
+                                          : (estimated_airspeed_ > Scalar(0) ? estimated_airspeed_ : params_.cruise_airspeed);
+    const Scalar horizontal_airspeed = airspeed * std::cos(in.attitude.pitch);
 
     // 2. Position filter: predict on air velocity + wind, correct with GNSS.
     const Vector2<Scalar> air = air_velocity(heading, horizontal_airspeed);
@@ -217,10 +231,11 @@ class Autopilot {
     if (out.guidance_status == Status::ok) {
       roll_command_ = roll;
       airspeed_command_ = airspeed_ref;
+      last_course_command_ = out.course_command;
     }
     const Scalar altitude = in.baro_valid ? in.baro_altitude : -in.gnss_position(2);
     AltitudeHoldOutput<Scalar> ah;
-    if (alt_.update(params_.altitude, altitude, Scalar(0), wind_(2), ah) == Status::ok) climb_command_ = ah.climb_rate_air;
+    if (alt_.update(params_.altitude, altitude, Scalar(0), guidance_wind_(2), ah) == Status::ok) climb_command_ = ah.climb_rate_air;
 
     out.roll = roll_command_;
     out.climb_rate = climb_command_;
@@ -237,6 +252,13 @@ class Autopilot {
  private:
   Status update_wind(const Readings& in, Scalar heading, bool have_airspeed, Scalar horizontal_airspeed,
                      Scalar dt) noexcept {
+    const Status st = estimate_wind(in, heading, have_airspeed, horizontal_airspeed, dt);
+    if (params_.wind_source != WindSource::tracker_paper) guidance_wind_ = wind_;
+    return st;
+  }
+
+  Status estimate_wind(const Readings& in, Scalar heading, bool have_airspeed, Scalar horizontal_airspeed,
+                       Scalar dt) noexcept {
     switch (params_.wind_source) {
       case WindSource::none:
         wind_.setZero();
@@ -258,6 +280,40 @@ class Autopilot {
         }
         wind_(2) = Scalar(0);
         return Status::ok;
+      }
+      case WindSource::tracker_paper:
+      case WindSource::tracker_engineered: {
+        TrackerReadings<Scalar> tr;
+        tr.attitude = in.attitude;
+        tr.attitude_valid = in.attitude_valid;
+        if (position_.initialized()) {
+          tr.position << position_.position(), in.gnss_position(2);
+        } else {
+          tr.position = in.gnss_position;
+        }
+        tr.gnss_velocity = in.gnss_velocity;
+        tr.gnss_valid = in.gnss_valid;
+        tr.gnss_fresh = in.gnss_fresh;
+        tr.airspeed = in.airspeed;
+        tr.airspeed_valid = have_airspeed;
+        const SurveySegment<Scalar>& s = plan_.segments[segment_];
+        tr.on_leg = s.kind == SurveySegment<Scalar>::Kind::line;
+        tr.leg_start = s.kind == SurveySegment<Scalar>::Kind::line ? s.line.a : s.start();
+        tr.leg_end = s.kind == SurveySegment<Scalar>::Kind::line ? s.line.b : s.end();
+        tr.wanted_course = last_course_command_;
+        tr.target_altitude = params_.altitude;
+        tr.air_climb_rate = climb_command_;
+        TrackerOutput<Scalar> to;
+        const Status st = tracker_.step(tr, dt, to);
+        if (st == Status::rejected_non_finite || st == Status::rejected_bad_dt) return st;
+        wind_ = to.wind;
+        guidance_wind_ = to.control;
+        if (params_.wind_source == WindSource::tracker_engineered) {
+          airspeed_scale_ = to.airspeed_scale;
+          heading_bias_ = to.heading_bias;
+          estimated_airspeed_ = to.airspeed;
+        }
+        return st;
       }
     }
     return Status::invalid_params;
@@ -293,7 +349,7 @@ class Autopilot {
                Scalar dt, Scalar& roll, Scalar& airspeed_ref, Output& out) noexcept {
     const SurveySegment<Scalar>& s = plan_.segments[segment_];
     const bool line = s.kind == SurveySegment<Scalar>::Kind::line;
-    const Vector2<Scalar> wind2 = wind_.template head<2>();
+    const Vector2<Scalar> wind2 = guidance_wind_.template head<2>();
     if (params_.guidance == GuidanceLaw::l1) {
       L1Output<Scalar> o;
       const Status st = line ? l1_.update_line(p, v, s.line, dt, o) : l1_.update_orbit(p, v, s.arc.orbit, dt, o);
@@ -335,7 +391,13 @@ class Autopilot {
   RollSetpoint<Scalar> roll_{};
   AltitudeHold<Scalar> alt_{};
   PositionFilter<Scalar> position_{};
-  Vector3<Scalar> wind_{Vector3<Scalar>::Zero()};
+  SpsaWindTracker<Scalar> tracker_{};
+  Vector3<Scalar> wind_{Vector3<Scalar>::Zero()};           ///< published estimate
+  Vector3<Scalar> guidance_wind_{Vector3<Scalar>::Zero()};  ///< what the guidance flies with (paper tracker: + trial perturbation)
+  Scalar airspeed_scale_{1};        ///< true / measured airspeed, from the wind source
+  Scalar heading_bias_{0};          ///< true - measured heading, from the wind source [rad]
+  Scalar estimated_airspeed_{0};    ///< airspeed without a sensor, from the wind source (0: none)
+  Scalar last_course_command_{0};
   bool triangle_started_{false};
   Scalar roll_command_{0};
   Scalar climb_command_{0};
