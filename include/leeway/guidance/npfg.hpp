@@ -242,7 +242,8 @@ class Npfg {
     out.cross_track = pp.cross_track;
   }
 
-  void heading_stage(const Vector2<Scalar>& bearing, const Vector2<Scalar>& wind, NpfgHeading<Scalar>& out) const noexcept {
+  void heading_stage(const Vector2<Scalar>& bearing, const Vector2<Scalar>& wind,
+                     NpfgHeading<Scalar>& out) const noexcept {
     const Vector2<Scalar>& b = bearing;
     const Scalar wc = cross(wind, b);
     const Scalar wd = wind.dot(b);
@@ -268,7 +269,8 @@ class Npfg {
   }
 
   // Heading loop on unit vectors: gain x speed x sin(error), held at +-gain x speed beyond 90 deg.
-  Scalar loop(const Vector2<Scalar>& wanted, const Vector2<Scalar>& current, Scalar speed, Scalar period) const noexcept {
+  Scalar loop(const Vector2<Scalar>& wanted, const Vector2<Scalar>& current, Scalar speed,
+              Scalar period) const noexcept {
     const Scalar gain = Scalar(4) * pi<Scalar> * params_.damping / period;
     const Scalar sn = cross(current, wanted);
     const Scalar s = current.dot(wanted) >= Scalar(0) ? sn : (sn < Scalar(0) ? Scalar(-1) : Scalar(1));

@@ -39,7 +39,8 @@ struct SurveyParams {
   Scalar line_spacing{50};  ///< distance between adjacent lines [m], > 0
   Scalar line_heading{0};   ///< direction of the first line [rad], from north clockwise
   Scalar airspeed{18};      ///< airspeed for the turn radius [m/s], > 0 (use the ground speed bound in wind)
-  Scalar bank_limit{Scalar(0.523598776f)};  ///< bank for the turn radius [rad]; 30 deg leaves margin below a 45-50 deg roll limit
+  /// Bank for the turn radius [rad]; 30 deg leaves margin below a 45-50 deg roll limit for wind.
+  Scalar bank_limit{Scalar(0.523598776f)};
   Scalar overshoot{0};      ///< extension of every line beyond the boundary [m], >= 0
   /// True for finite values in range (bank in (0, 89 deg]).
   bool valid() const noexcept {
