@@ -57,7 +57,13 @@ class Ekf : public detail::FilterCore<Scalar, Nx> {
     if (!(dt > Scalar(0)) || dt > params_.dt_max) return Status::rejected_bad_dt;
     const StateVector x = model.propagate(this->x_, dt);
     StateMatrix p;
-    if constexpr (detail::has_identity_jacobian<Process>::value) {
+    if constexpr (detail::has_identity_jacobian<Process>::value &&
+                  detail::has_noise_diagonal<Process, StateVector, Scalar>::value) {
+      // P + diag(q): stays exactly symmetric, no symmetrization needed.
+      p = this->p_;
+      p.diagonal() += StateVector(model.noise_diagonal(this->x_, dt));
+      return this->commit_prediction(x, p, false);
+    } else if constexpr (detail::has_identity_jacobian<Process>::value) {
       p = this->p_ + StateMatrix(model.noise(this->x_, dt));
     } else {
       const StateMatrix f = model.jacobian(this->x_, dt);
@@ -76,7 +82,7 @@ class Ekf : public detail::FilterCore<Scalar, Nx> {
     constexpr int Nz = M::size;
     if (!this->initialized_) return Status::not_initialized;
     if (!is_finite(z)) return Status::rejected_non_finite;
-    Eigen::Matrix<Scalar, Nz, Nx> h = Eigen::Matrix<Scalar, Nz, Nx>::Zero();
+    Eigen::Matrix<Scalar, Nz, Nx> h;
     const Vector<Scalar, Nz> z_pred = detail::measure_and_jacobian(model, this->x_, h);
     const Eigen::Matrix<Scalar, Nz, Nz> r = model.noise();
     if (!all_finite(z_pred, h, r)) return Status::rejected_non_finite;

@@ -37,7 +37,7 @@ struct CovarianceBounds {
   }
 
   /// Applies the bounds to P in place (P symmetric).
-  void apply(Eigen::Matrix<Scalar, Nx, Nx>& p) const noexcept {
+  EIGEN_ALWAYS_INLINE void apply(Eigen::Matrix<Scalar, Nx, Nx>& p) const noexcept {
     for (int i = 0; i < Nx; ++i) {
       const Scalar d = p(i, i);
       if (d > variance_max(i)) {
@@ -136,7 +136,7 @@ class FilterCore {
       s_inv(0, 0) = Scalar(1) / s(0, 0);
       return Status::ok;
     } else {
-      Eigen::Matrix<Scalar, Nz, Nz> l = Eigen::Matrix<Scalar, Nz, Nz>::Zero();
+      Eigen::Matrix<Scalar, Nz, Nz> l;
       if (cholesky<Scalar, Nz>(s, l) != Status::ok) return Status::numerically_singular;
       return invert<Scalar, Nz>(s, s_inv) == Status::ok ? Status::ok : Status::numerically_singular;
     }
@@ -149,6 +149,9 @@ class FilterCore {
   Status fuse(const Vector<Scalar, Nz>& y, const Eigen::Matrix<Scalar, Nz, Nx>& h,
               const Eigen::Matrix<Scalar, Nz, Nz>& r, const Gate<Scalar>& gate) noexcept {
     static_assert(Nz >= 1 && Nz <= Innovation<Scalar>::max_size, "measurement size must be 1 to 4");
+    if constexpr (Nz == 1) {
+      return fuse_scalar(y(0), h, r(0, 0), gate);
+    }
     const Eigen::Matrix<Scalar, Nx, Nz> pht = p_ * h.transpose();
     Eigen::Matrix<Scalar, Nz, Nz> s = h * pht + r;
     if constexpr (Nz > 1) symmetrize(s);
@@ -181,9 +184,54 @@ class FilterCore {
     return Status::ok;
   }
 
-  /// Symmetrizes, bounds and commits a predicted state and covariance when finite.
-  Status commit_prediction(const StateVector& x, StateMatrix& p) noexcept {
+  /// fuse() for a scalar measurement: no matrix inverse, the same Joseph form
+  /// M = P - k b^T, c = M h^T - k r, P+ = M - c k^T (b = P h^T, k = b / s), as coefficient-wise
+  /// (lazy) products that the compiler inlines for small fixed sizes.
+  Status fuse_scalar(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r, const Gate<Scalar>& gate) noexcept {
+    const StateVector b = p_.lazyProduct(h.transpose());
+    const Scalar s = r + h.dot(b);
+    const Scalar threshold = gate.threshold(1);
+    if (!(s > Scalar(0)) || !std::isfinite(s)) {
+      record_scalar(y, s, std::numeric_limits<Scalar>::quiet_NaN(), threshold, Status::numerically_singular);
+      return Status::numerically_singular;
+    }
+    const Scalar s_inv = Scalar(1) / s;
+    const Scalar nis = y * y * s_inv;
+    if (!(nis <= threshold)) {
+      record_scalar(y, s, nis, threshold, Status::rejected_gated);
+      return Status::rejected_gated;
+    }
+    const StateVector k = b * s_inv;
+    const StateVector x = x_ + k * y;
+    StateMatrix m;
+    for (int j = 0; j < Nx; ++j) m.col(j) = p_.col(j) - k * b(j);
+    const StateVector c = m.lazyProduct(h.transpose()) - k * r;
+    StateMatrix p;
+    for (int j = 0; j < Nx; ++j) p.col(j) = m.col(j) - c * k(j);
     symmetrize(p);
+    bounds_.apply(p);
+    if (!finite_result(x, p)) {
+      record_scalar(y, s, nis, threshold, Status::numerically_singular);
+      return Status::numerically_singular;
+    }
+    x_ = x;
+    p_ = p;
+    record_scalar(y, s, nis, threshold, Status::ok);
+    return Status::ok;
+  }
+
+  void record_scalar(Scalar y, Scalar s, Scalar nis, Scalar threshold, Status st) noexcept {
+    innovation_.size = 1;
+    innovation_.residual(0) = y;
+    innovation_.covariance(0, 0) = s;
+    innovation_.nis = nis;
+    innovation_.gate_threshold = threshold;
+    innovation_.status = st;
+  }
+
+  /// Symmetrizes, bounds and commits a predicted state and covariance when finite.
+  Status commit_prediction(const StateVector& x, StateMatrix& p, bool needs_symmetrize = true) noexcept {
+    if (needs_symmetrize) symmetrize(p);
     bounds_.apply(p);
     if (!finite_result(x, p)) return Status::rejected_non_finite;
     x_ = x;

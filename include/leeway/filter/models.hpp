@@ -5,6 +5,7 @@
 //   Matrix<Nx,Nx>   jacobian(const Vector<Nx>& x, Scalar dt) const;   // df/dx (Ekf only)
 //   Matrix<Nx,Nx>   noise(const Vector<Nx>& x, Scalar dt) const;      // Q, discrete-time
 //   optional: static constexpr bool identity_jacobian = true;        // f = x + ..., F = I
+//   optional: Vector<Nx> noise_diagonal(const Vector<Nx>& x, Scalar dt) const;  // Q is diagonal
 // Measurement model M of its own size M::size (1 to 4), so one filter fuses several sizes:
 //   static constexpr int size;
 //   Vector<size>      measure(const Vector<Nx>& x) const;             // h(x)
@@ -46,6 +47,14 @@ struct has_identity_jacobian : std::false_type {};
 template <class P>
 struct has_identity_jacobian<P, std::void_t<decltype(P::identity_jacobian)>>
     : std::bool_constant<P::identity_jacobian> {};
+
+template <class P, class X, class S, class = void>
+struct has_noise_diagonal : std::false_type {};
+template <class P, class X, class S>
+struct has_noise_diagonal<P, X, S,
+                          std::void_t<decltype(std::declval<const P&>().noise_diagonal(std::declval<const X&>(),
+                                                                                       std::declval<S>()))>>
+    : std::true_type {};
 
 /// z - z_pred, or the model's own residual (angle wrapping) when it has one.
 template <class M, class Z>
@@ -125,6 +134,7 @@ struct RandomWalk {
   Eigen::Matrix<Scalar, Nx, Nx> noise(const Vector<Scalar, Nx>&, Scalar dt) const noexcept {
     return (density * dt).asDiagonal();
   }
+  Vector<Scalar, Nx> noise_diagonal(const Vector<Scalar, Nx>&, Scalar dt) const noexcept { return density * dt; }
 };
 
 /// A linear measurement z = H x + v, v ~ N(0, R), of size N.

@@ -114,8 +114,9 @@ template <class Scalar, int N>
 template <class Scalar, int N>
 [[nodiscard]] inline Status cholesky(const Eigen::Matrix<Scalar, N, N>& a, Eigen::Matrix<Scalar, N, N>& out) noexcept {
   if (!is_finite(a)) return Status::rejected_non_finite;
-  Eigen::Matrix<Scalar, N, N> l = Eigen::Matrix<Scalar, N, N>::Zero();
+  Eigen::Matrix<Scalar, N, N> l;
   for (int j = 0; j < N; ++j) {
+    for (int i = 0; i < j; ++i) l(i, j) = Scalar(0);
     Scalar d = a(j, j);
     for (int k = 0; k < j; ++k) d -= l(j, k) * l(j, k);
     if (!(d > Scalar(0))) return Status::numerically_singular;

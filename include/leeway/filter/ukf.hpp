@@ -70,7 +70,7 @@ class Ukf : public detail::FilterCore<Scalar, Nx> {
   /// The sigma points of the current state and covariance (numerically_singular when P is
   /// not positive definite). `out` is written only on ok.
   [[nodiscard]] Status sigma_points(SigmaPoints& out) const noexcept {
-    StateMatrix l = StateMatrix::Zero();
+    StateMatrix l;
     if (cholesky<Scalar, Nx>(this->p_, l) != Status::ok) return Status::numerically_singular;
     l *= spread_;
     out.col(0) = this->x_;
