@@ -23,7 +23,8 @@
 // with V_i = true airspeed x cos(pitch). Two-measurement SPSA with constant gains on the SAME
 // window for both measurements (common random numbers: the difference carries no sensor
 // noise), a few iterations per 10 Hz step. On a straight leg only the mismatch combination is
-// observable; the priors keep k and delta near 1 and 0 until turns make them observable.
+// observable; priors keep k and delta near their memory (a 60 s low-pass of their own
+// estimates, starting at 1 and 0), so what the turns taught survives the straight legs.
 // Samples are taken only with a fresh GNSS fix and a valid attitude (none in an outage); a
 // warm start copies another estimate (WindEkf, triangle) into the wind when one exists.
 // The published wind has the bandwidth the guidance needs: every fresh fix gives the triangle
@@ -117,9 +118,10 @@ class SpsaWindTracker {
     int iterations_per_step{2};         ///< SPSA iterations per 10 Hz step
     Scalar gain{Scalar(0.15)};          ///< constant step gain a (the loss Hessian in the wind is 2 I)
     Scalar perturbation{Scalar(0.2)};   ///< constant perturbation size c (in units of `scale`)
-    Scalar scale_sigma{Scalar(0.1)};    ///< prior sd of the airspeed scale about 1
-    Scalar bias_sigma{Scalar(0.1)};     ///< prior sd of the heading bias about 0 [rad]
-    Scalar airspeed_sigma{Scalar(3)};   ///< prior sd of the airspeed about nominal (no sensor) [m/s]
+    Scalar scale_sigma{Scalar(0.1)};    ///< prior sd of the airspeed scale about its memory
+    Scalar bias_sigma{Scalar(0.1)};     ///< prior sd of the heading bias about its memory [rad]
+    Scalar airspeed_sigma{Scalar(3)};   ///< prior sd of the airspeed about its memory (no sensor) [m/s]
+    Scalar memory_time_constant{60};    ///< low-pass that forms the priors' centres [s]
     Scalar nominal_airspeed{16};        ///< airspeed assumed without a sensor [m/s]
     Scalar max_wind{25};                ///< bound on each wind component [m/s]
     Scalar vertical_time_constant{10};  ///< low-pass of the vertical triangle [s]
@@ -127,11 +129,11 @@ class SpsaWindTracker {
     Scalar pitot_fault_scale{Scalar(0.25)};     ///< |k - 1| above this latches a Pitot fault
     bool valid() const noexcept {
       return all_finite(sample_period, gain, perturbation, scale_sigma, bias_sigma, airspeed_sigma, nominal_airspeed,
-                        max_wind, vertical_time_constant) &&
+                        max_wind, vertical_time_constant, memory_time_constant) &&
              sample_period > Scalar(0) && min_samples >= 3 && min_samples <= Window && iterations_per_step >= 1 &&
              gain > Scalar(0) && perturbation > Scalar(0) && scale_sigma > Scalar(0) && bias_sigma > Scalar(0) &&
              airspeed_sigma > Scalar(0) && nominal_airspeed > Scalar(0) && max_wind > Scalar(0) &&
-             vertical_time_constant > Scalar(0) && publish_time_constant > Scalar(0) &&
+             vertical_time_constant > Scalar(0) && memory_time_constant > Scalar(0) && publish_time_constant > Scalar(0) &&
              pitot_fault_scale > Scalar(0) && pitot_fault_scale < Scalar(0.3);
     }
   };
@@ -174,6 +176,7 @@ class SpsaWindTracker {
     published_started_ = false;
     pitot_fault_ = false;
     x_ << Scalar(0), Scalar(0), Scalar(1), Scalar(0);
+    memory_ = Vector2<Scalar>(Scalar(1), Scalar(0));
   }
 
   /// Warm start from another estimate (WindEkf, triangle): the wind is set to `wind` and the
@@ -282,9 +285,8 @@ class SpsaWindTracker {
       const Scalar ee = s.ve - (v * sn + x(1));
       sum += en * en + ee * ee;
     }
-    Scalar prior = square(x(3) / e.bias_sigma);
-    prior += mode_airspeed_ ? square((x(2) - Scalar(1)) / e.scale_sigma)
-                            : square((x(2) - e.nominal_airspeed) / e.airspeed_sigma);
+    Scalar prior = square((x(3) - memory_(1)) / e.bias_sigma);
+    prior += square((x(2) - memory_(0)) / (mode_airspeed_ ? e.scale_sigma : e.airspeed_sigma));
     // The prior weighs as one more sample of unit variance per parameter.
     return sum / static_cast<Scalar>(count_) + prior;
   }
@@ -315,13 +317,13 @@ class SpsaWindTracker {
     const bool have_airspeed = !pitot_fault_ && in.airspeed_valid && in.airspeed > params_.min_airspeed;
     if (count_ == 0 && have_airspeed != mode_airspeed_) {
       mode_airspeed_ = have_airspeed;  // the mode is fixed while the window holds samples
-      x_(2) = have_airspeed ? Scalar(1) : e.nominal_airspeed;
+      x_(2) = memory_(0) = have_airspeed ? Scalar(1) : e.nominal_airspeed;
       optimizer_started_ = false;
     } else if (have_airspeed != mode_airspeed_) {
       // The airspeed sensor appeared or failed: the window's samples are of the other kind.
       count_ = head_ = 0;
       mode_airspeed_ = have_airspeed;
-      x_(2) = have_airspeed ? Scalar(1) : e.nominal_airspeed;
+      x_(2) = memory_(0) = have_airspeed ? Scalar(1) : e.nominal_airspeed;
       optimizer_started_ = false;
     }
     since_sample_ += dt;
@@ -360,12 +362,13 @@ class SpsaWindTracker {
       }
       x_ = from_z(optimizer_.x());
       out.perturbation = e.perturbation * optimizer_.perturbation().template head<3>();
+      memory_ += dt / (e.memory_time_constant + dt) * (Vector2<Scalar>(x_(2), x_(3)) - memory_);
       if (mode_airspeed_ && std::abs(x_(2) - Scalar(1)) > e.pitot_fault_scale) {
         // The Pitot cannot be this far off a healthy scale: stop using it.
         pitot_fault_ = true;
         count_ = head_ = 0;
         mode_airspeed_ = false;
-        x_(2) = e.nominal_airspeed;
+        x_(2) = memory_(0) = e.nominal_airspeed;
         optimizer_started_ = false;
         result = Status::sensor_fault;
       }
@@ -410,6 +413,7 @@ class SpsaWindTracker {
   Optimizer optimizer_{};
   Vector<Scalar, 4> x_{Vector<Scalar, 4>::Zero()};
   Scalar vertical_{0};
+  Vector2<Scalar> memory_{Scalar(1), Scalar(0)};  ///< centres of the priors on (k or V, delta)
   Vector2<Scalar> published_{Vector2<Scalar>::Zero()};
   bool published_started_{false};
   bool pitot_fault_{false};
