@@ -142,6 +142,8 @@ TEMPLATE_TEST_CASE("NPFG known answers: bound, look-ahead, triangle, heading loo
         Status::degenerate_geometry);
   CHECK(npfg.update_line(V(S(0), S(0)), V(S(0), S(0)), S(0), S(15), north_line<S>(), V(S(0), S(0)), false, o) ==
         Status::rejected_out_of_range);  // fallback needs a ground course
+  CHECK(npfg.update_line(V(S(0), S(0)), V(S(0), S(0)), S(0), S(15), north_line<S>(), V(S(0), S(0)), true, o) ==
+        Status::rejected_out_of_range);  // a zero wind is no estimate: the same fallback
   CHECK(o.lateral_accel == S(7));
   p.damping = S(1.5);
   CHECK(npfg.set_params(p) == Status::invalid_params);
@@ -239,7 +241,7 @@ TEMPLATE_TEST_CASE("NPFG with a wrong wind estimate, and without one", "[guidanc
   // divergence). An estimate 5 m/s off along the track costs no cross-track error. Without a
   // wind estimate the fallback closes on the course over ground: no steady error either.
   const KinematicPlane start = plane(0.0, -0.5, 0.0, 8.0);
-  NpfgRun cross_short, cross_long, along, none;
+  NpfgRun cross_short, cross_long, along, none, zero, tiny;
   REQUIRE_NO_ALLOCATION({
     cross_short = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 3.0),
                                                    true, 300.0, 3.0);
@@ -248,6 +250,10 @@ TEMPLATE_TEST_CASE("NPFG with a wrong wind estimate, and without one", "[guidanc
     along = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(5.0, 8.0), true,
                                              300.0, 3.0);
     none = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 8.0), false,
+                                            300.0, 3.0);
+    zero = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 0.0), true,
+                                            300.0, 3.0);
+    tiny = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 1e-3), true,
                                             300.0, 3.0);
   });
   CAPTURE(cross_short.mean_late_error, cross_long.mean_late_error, along.m.max_late_error, none.m.max_late_error);
@@ -264,4 +270,12 @@ TEMPLATE_TEST_CASE("NPFG with a wrong wind estimate, and without one", "[guidanc
   CHECK(along.m.max_late_error < 0.05);
   CHECK(none.m.max_late_error < 0.05);
   CHECK(none.airspeed_ref_late == Approx(15.0));
+  // A zero wind vector counts as no estimate: the same fallback, no steady error. A tiny but
+  // non-zero estimate is trusted: the heading loop then misses the whole 8 m/s, and the error
+  // is the wrong-wind figure for dw = 8 m/s: 8 x 10 x 0.7 / pi = 17.8 m (measured 17.7 m).
+  REQUIRE_FALSE(zero.m.failed);
+  REQUIRE_FALSE(tiny.m.failed);
+  CAPTURE(zero.m.max_late_error, tiny.mean_late_error);
+  CHECK(zero.m.max_late_error < 0.05);
+  CHECK(tiny.mean_late_error == Approx(8.0 * 10.0 * 0.7 / 3.14159265358979).epsilon(0.05));
 }

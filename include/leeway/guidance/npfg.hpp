@@ -48,7 +48,7 @@ struct NpfgOutput {
   NpfgHeading<Scalar> heading{};  ///< stage 2
   Scalar lateral_accel{0};        ///< heading loop plus curvature feed-forward [m/s^2]
   Scalar roll_setpoint{0};        ///< atan(a / g) within the roll limit [rad] (no slew limit)
-  bool wind_used{true};           ///< false: the no-wind fallback ran (course loop on ground velocity)
+  bool wind_used{true};           ///< false: the no-wind fallback ran (flag false or zero wind)
 };
 
 /// NPFG with PX4's defaults.
@@ -133,10 +133,11 @@ class Npfg {
 
   /// One full step on a line: stages 1-3 and the roll setpoint. p position, ground_velocity,
   /// heading [rad] and airspeed [m/s] of the aircraft, wind estimate and its validity. Without
-  /// a valid wind (wind_valid false) the documented fallback runs: stage 1 with zero wind,
-  /// no stage 2 (heading command = course command, nominal airspeed reference), and stage 3
-  /// closes on the course over ground at the ground speed, so a steady wind leaves no
-  /// steady cross-track error (PX4#22411 discusses flying NPFG without a wind estimate).
+  /// a wind estimate (wind_valid false, or a wind of exactly zero, which no estimator reports
+  /// for real air) the documented fallback runs: stage 1 with zero wind, no stage 2 (heading
+  /// command = course command, nominal airspeed reference), and stage 3 closes on the course
+  /// over ground at the ground speed, so a steady wind leaves no steady cross-track error
+  /// (PX4#22411 discusses flying NPFG without a wind estimate).
   /// Statuses: rejected_non_finite, rejected_out_of_range (airspeed <= 0, or ground speed
   /// below 0.1 m/s in the fallback), degenerate_geometry; `out` written on ok.
   [[nodiscard]] Status update_line(const Vector2<Scalar>& p, const Vector2<Scalar>& ground_velocity, Scalar heading,
@@ -172,12 +173,13 @@ class Npfg {
     if (!is_finite(sum)) return Status::rejected_non_finite;
     if (!(airspeed > Scalar(0))) return Status::rejected_out_of_range;
     const Scalar gs2 = vg.squaredNorm();
-    if (!wind_valid && !(gs2 > Scalar(0.01))) return Status::rejected_out_of_range;
+    const bool use_wind = wind_valid && wind.squaredNorm() > Scalar(0);
+    if (!use_wind && !(gs2 > Scalar(0.01))) return Status::rejected_out_of_range;
     // All inputs checked: the stages below cannot fail, so they write `out` directly.
-    const Vector2<Scalar> w = wind_valid ? wind : Vector2<Scalar>::Zero();
+    const Vector2<Scalar> w = use_wind ? wind : Vector2<Scalar>::Zero();
     course_stage(pp, vg, w, out.course);
     Scalar a_fb;
-    if (wind_valid) {
+    if (use_wind) {
       heading_stage(out.course.bearing, w, out.heading);
       a_fb = loop(out.heading.air_direction, Vector2<Scalar>(std::cos(heading), std::sin(heading)), airspeed,
                   out.course.adapted_period);
@@ -191,7 +193,7 @@ class Npfg {
     }
     out.lateral_accel = a_fb + out.course.lateral_accel_ff;
     out.roll_setpoint = clamp(std::atan(out.lateral_accel / gravity<Scalar>), -params_.roll_limit, params_.roll_limit);
-    out.wind_used = wind_valid;
+    out.wind_used = use_wind;
     return Status::ok;
   }
 
