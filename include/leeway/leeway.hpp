@@ -8,3 +8,4 @@
 #include "leeway/guidance.hpp"
 #include "leeway/filter.hpp"
 #include "leeway/optim.hpp"
+#include "leeway/wind.hpp"

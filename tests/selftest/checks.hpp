@@ -9,6 +9,7 @@ namespace leeway::selftest {
 void checks_core(Runner& r);
 void checks_optim(Runner& r);
 void checks_filter(Runner& r);
+void checks_wind(Runner& r);
 void checks_guidance(Runner& r);
 void checks_control(Runner& r);
 void checks_sim(Runner& r);
@@ -18,6 +19,7 @@ inline void run_all(Runner& r) {
   checks_core(r);
   checks_optim(r);
   checks_filter(r);
+  checks_wind(r);
   checks_guidance(r);
   checks_control(r);
   checks_sim(r);

@@ -81,11 +81,11 @@ class Ekf : public detail::FilterCore<Scalar, Nx> {
                               const Gate<Scalar>& gate = Gate<Scalar>::none()) noexcept {
     constexpr int Nz = M::size;
     if (!this->initialized_) return Status::not_initialized;
-    if (!is_finite(z)) return Status::rejected_non_finite;
+    if (!detail::finite_fast(z)) return Status::rejected_non_finite;
     Eigen::Matrix<Scalar, Nz, Nx> h;
     const Vector<Scalar, Nz> z_pred = detail::measure_and_jacobian(model, this->x_, h);
     const Eigen::Matrix<Scalar, Nz, Nz> r = model.noise();
-    if (!all_finite(z_pred, h, r)) return Status::rejected_non_finite;
+    if (!detail::all_finite_fast(z_pred, h, r)) return Status::rejected_non_finite;
     const Vector<Scalar, Nz> y = detail::residual(model, z, z_pred);
     return this->template fuse<Nz>(y, h, r, gate);
   }

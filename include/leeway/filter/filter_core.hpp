@@ -38,6 +38,9 @@ struct CovarianceBounds {
 
   /// Applies the bounds to P in place (P symmetric).
   EIGEN_ALWAYS_INLINE void apply(Eigen::Matrix<Scalar, Nx, Nx>& p) const noexcept {
+    // Fast exit (unrolled fixed-size comparisons) when every variance is inside its bounds.
+    const auto diag = p.diagonal().array();
+    if (!((diag > variance_max.array()).any() || (diag < variance_min.array()).any())) return;
     for (int i = 0; i < Nx; ++i) {
       const Scalar d = p(i, i);
       if (d > variance_max(i)) {
@@ -68,6 +71,27 @@ struct Innovation {
 };
 
 namespace detail {
+
+/// True when every coefficient is finite: v * 0 is 0 for a finite v and NaN for NaN or
+/// +-Inf, so the sum is exactly 0 only then (branch-free; the filters' hot-path check).
+template <class Derived>
+inline bool finite_fast(const Eigen::DenseBase<Derived>& m) noexcept {
+  using S = typename Derived::Scalar;
+  return (m.derived().array() * S(0)).sum() == S(0);
+}
+template <class S, std::enable_if_t<std::is_floating_point_v<S>, int> = 0>
+inline bool finite_fast(S v) noexcept {
+  return v * S(0) == S(0);
+}
+/// finite_fast over several arguments.
+template <class First, class... Rest>
+inline bool all_finite_fast(const First& first, const Rest&... rest) noexcept {
+  if constexpr (sizeof...(Rest) == 0) {
+    return finite_fast(first);
+  } else {
+    return finite_fast(first) && all_finite_fast(rest...);
+  }
+}
 
 /// State, covariance and the shared update of KalmanFilter, Ekf and Ukf.
 template <class Scalar, int Nx>
@@ -241,9 +265,7 @@ class FilterCore {
 
   /// True when every coefficient of x and p is finite: v * 0 is 0 for a finite v and NaN
   /// for NaN or +-Inf, so the sum is exactly 0 only then (branch-free, vectorizable).
-  static bool finite_result(const StateVector& x, const StateMatrix& p) noexcept {
-    return (x.array() * Scalar(0)).sum() + (p.array() * Scalar(0)).sum() == Scalar(0);
-  }
+  static bool finite_result(const StateVector& x, const StateMatrix& p) noexcept { return all_finite_fast(x, p); }
 
   StateVector x_ = StateVector::Zero();
   StateMatrix p_ = StateMatrix::Identity();
