@@ -91,6 +91,14 @@ class GainSchedule {
     return {p_.a / std::pow(k1 + big_a_, p_.alpha), p_.c / std::pow(k1, p_.gamma)};
   }
 
+  /// Replaces a, c and A (gain calibration; a negative A stays automatic).
+  void set_gains(Scalar a, Scalar c, Scalar stability) noexcept {
+    p_.a = a;
+    p_.c = c;
+    p_.stability = stability;
+    plan(0);
+  }
+
   /// The stability constant A in use (after plan()).
   Scalar stability() const noexcept { return big_a_; }
   const Params& params() const noexcept { return p_; }
