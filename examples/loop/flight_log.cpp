@@ -33,6 +33,7 @@ FlightLog load_alfa(const std::string& path) {
   f.r = t.numbers("r");
   f.gps_vn = t.numbers("gps_vn");
   f.gps_ve = t.numbers("gps_ve");
+  f.vd = t.numbers("ekf_vd");
   f.alt = t.numbers("alt");
   f.ap_wind_n = t.numbers("wind_n");
   f.ap_wind_e = t.numbers("wind_e");
@@ -115,7 +116,8 @@ FlightLog load_px4(const std::string& path) {
   const auto n = static_cast<std::size_t>(std::floor((t1 - t0) / f.dt + 1e-6)) + 1;
   const auto q0 = att.table.numbers("q[0]"), q1 = att.table.numbers("q[1]"), q2 = att.table.numbers("q[2]"),
              q3 = att.table.numbers("q[3]");
-  const auto vx = lpos.table.numbers("vx"), vy = lpos.table.numbers("vy"), z = lpos.table.numbers("z");
+  const auto vx = lpos.table.numbers("vx"), vy = lpos.table.numbers("vy"), vz = lpos.table.numbers("vz"),
+             z = lpos.table.numbers("z");
   const auto tas = aspd.table.numbers("true_airspeed_m_s");
   const auto wn = wind.table.numbers("windspeed_north"), we = wind.table.numbers("windspeed_east");
   std::vector<double> rt, rx, ry, rz;
@@ -140,6 +142,7 @@ FlightLog load_px4(const std::string& path) {
     f.yaw.push_back(e.yaw);
     f.gps_vn.push_back(interp(lpos.t, vx, ti));
     f.gps_ve.push_back(interp(lpos.t, vy, ti));
+    f.vd.push_back(interp(lpos.t, vz, ti));
     f.alt.push_back(-interp(lpos.t, z, ti));
     f.tas.push_back(interp(aspd.t, tas, ti));
     max_tas = std::max(max_tas, f.tas.back());

@@ -17,6 +17,7 @@ struct FlightLog {
   std::vector<double> roll, pitch, yaw;  ///< attitude, body FRD w.r.t. NED [rad]
   std::vector<double> p, q, r;       ///< body rates FRD [rad/s] (0 when not logged)
   std::vector<double> gps_vn, gps_ve;    ///< GNSS ground velocity north, east [m/s]
+  std::vector<double> vd;                ///< vertical ground velocity, down [m/s] (the autopilot's EKF)
   std::vector<double> alt;           ///< altitude up [m]
   std::vector<double> ap_wind_n, ap_wind_e;  ///< the autopilot's own wind estimate (toward) [m/s]
   std::vector<int> fault;            ///< 1 after an injected fault (use fault == 0 only)

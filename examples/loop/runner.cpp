@@ -56,8 +56,10 @@ const std::vector<GuidanceLaw>& all_guidance_laws() {
 }
 
 const std::vector<WindSource>& all_wind_sources() {
-  static const std::vector<WindSource> v{WindSource::none, WindSource::triangle, WindSource::tracker_paper,
-                                         WindSource::tracker_engineered, WindSource::oracle};
+  static const std::vector<WindSource> v{WindSource::none,          WindSource::triangle,
+                                         WindSource::wind_ekf,      WindSource::gnss_only,
+                                         WindSource::tracker_paper, WindSource::tracker_engineered,
+                                         WindSource::tracker_warm,  WindSource::oracle};
   return v;
 }
 

@@ -15,7 +15,7 @@ namespace leeway::loop {
 
 /// The baseline of the paper's claim: what stock PX4 flies (an air-data wind estimator on the
 /// same guidance law).
-constexpr WindSource kBaselineWindSource = WindSource::triangle;
+constexpr WindSource kBaselineWindSource = WindSource::wind_ekf;
 
 using LoopAutopilot = Autopilot<double, kMaxSegments>;
 

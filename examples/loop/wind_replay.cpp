@@ -1,6 +1,10 @@
 #include "wind_replay.hpp"
 
+#include "leeway/core/rotation.hpp"
 #include "leeway/core/velocity_triangle.hpp"
+#include "leeway/wind/gnss_wind_estimator.hpp"
+#include "leeway/wind/spsa_wind_tracker.hpp"
+#include "leeway/wind/wind_ekf.hpp"
 
 namespace leeway::loop {
 
@@ -36,6 +40,63 @@ WindTrack zero_wind(const FlightLog& f) {
   return {"zero", "zero wind", std::vector<double>(f.size(), 0.0), std::vector<double>(f.size(), 0.0), {}};
 }
 
+WindTrack wind_ekf(const FlightLog& f) {
+  // PX4's cycle: predict, fuse the true airspeed and a synthetic zero sideslip, each sample.
+  WindTrack w{"wind_ekf", "leeway WindEkf (PX4 defaults)", {}, {}, {}};
+  WindEkf<double> ekf;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (ekf.initialized()) (void)ekf.predict(f.dt);
+    const Vector3<double> vg(f.gps_vn[i], f.gps_ve[i], f.vd[i]);
+    const Quaternion<double> q = quat_from_euler(Euler<double>{f.roll[i], f.pitch[i], f.yaw[i]});
+    if (f.fault[i] == 0 && f.tas[i] > 5.0) {
+      (void)ekf.fuse_airspeed(vg, q, f.tas[i]);
+      if (ekf.initialized()) (void)ekf.fuse_sideslip(vg, q);
+    }
+    const Vector2<double> e = ekf.initialized() ? ekf.wind() : Vector2<double>::Zero();
+    w.n.push_back(e(0));
+    w.e.push_back(e(1));
+  }
+  return w;
+}
+
+WindTrack gnss_only(const FlightLog& f) {
+  WindTrack w{"gnss_only", "leeway GNSS-only (turns)", {}, {}, {}};
+  GnssWindEstimator<double> est;
+  Vector2<double> last = Vector2<double>::Zero();
+  double va = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    if (est.initialized()) (void)est.predict(f.dt);
+    if (f.fault[i] == 0) (void)est.update(Vector2<double>(f.gps_vn[i], f.gps_ve[i]), f.yaw[i]);
+    Vector2<double> e;
+    double a = 0;
+    if (est.estimate(e, a) == Status::ok) last = e, va = a;
+    w.n.push_back(last(0));
+    w.e.push_back(last(1));
+    w.airspeed.push_back(va > 0 ? va : std::hypot(f.gps_vn[i], f.gps_ve[i]));
+  }
+  return w;
+}
+
+WindTrack spsa_tracker(const FlightLog& f) {
+  WindTrack w{"tracker", "leeway SPSA tracker (engineered)", {}, {}, {}};
+  SpsaWindTracker<double> t;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    TrackerReadings<double> in;
+    in.attitude = Euler<double>{f.roll[i], f.pitch[i], f.yaw[i]};
+    in.attitude_valid = f.fault[i] == 0;
+    in.gnss_velocity << f.gps_vn[i], f.gps_ve[i], f.vd[i];
+    in.gnss_valid = in.gnss_fresh = f.fault[i] == 0;
+    in.airspeed = f.tas[i];
+    in.airspeed_valid = f.has_airspeed && f.fault[i] == 0;
+    TrackerOutput<double> out;
+    (void)t.step(in, f.dt, out);
+    w.n.push_back(out.wind(0));
+    w.e.push_back(out.wind(1));
+    if (!f.has_airspeed) w.airspeed.push_back(out.airspeed > 0 ? out.airspeed : 16.0);
+  }
+  return w;
+}
+
 std::vector<WindTrack> all_estimators(const FlightLog& f) {
   std::vector<WindTrack> out;
   if (f.has_autopilot_wind) out.push_back(autopilot_wind(f));
@@ -44,7 +105,10 @@ std::vector<WindTrack> all_estimators(const FlightLog& f) {
     out.push_back(raw_triangle(f));
     out.push_back(low_pass(f, 10.0));
     out.push_back(low_pass(f, 30.0));
+    out.push_back(wind_ekf(f));
   }
+  out.push_back(gnss_only(f));
+  out.push_back(spsa_tracker(f));
   return out;
 }
 

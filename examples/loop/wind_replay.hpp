@@ -37,6 +37,12 @@ WindTrack low_pass(const FlightLog& f, double tau_s);
 WindTrack autopilot_wind(const FlightLog& f);
 /// Zero wind.
 WindTrack zero_wind(const FlightLog& f);
+/// leeway's WindEkf with PX4's defaults (airspeed + synthetic sideslip at every sample).
+WindTrack wind_ekf(const FlightLog& f);
+/// leeway's GNSS-only estimator (wind and airspeed from turns), with its airspeed.
+WindTrack gnss_only(const FlightLog& f);
+/// leeway's engineered SPSA tracker with its default parameters.
+WindTrack spsa_tracker(const FlightLog& f);
 /// Every estimator that applies to this flight (references first, then leeway's).
 std::vector<WindTrack> all_estimators(const FlightLog& f);
 

@@ -45,13 +45,15 @@ endfunction()
 file(GLOB selftest_checks CONFIGURE_DEPENDS "${selftest_dir}/checks_*.cpp")
 leeway_mcu_executable(leeway_selftest selftest_main.cpp ${selftest_checks})
 leeway_mcu_executable(leeway_firmware firmware.cpp)
+leeway_mcu_executable(leeway_step_only step_only.cpp)
+leeway_mcu_executable(leeway_baseline baseline.cpp)
 
 find_program(LEEWAY_QEMU qemu-system-arm)
 find_program(LEEWAY_TIMEOUT timeout)
 if(NOT LEEWAY_QEMU OR NOT LEEWAY_TIMEOUT)
   message(FATAL_ERROR "the mcu build runs its programs in qemu-system-arm under timeout: install qemu-system-arm")
 endif()
-foreach(prog leeway_selftest leeway_firmware)
+foreach(prog leeway_selftest leeway_firmware leeway_step_only)
   add_test(NAME "mcu: ${prog} in qemu"
     COMMAND ${CMAKE_COMMAND} -DTIMEOUT=${LEEWAY_TIMEOUT} -DQEMU=${LEEWAY_QEMU} -DELF=$<TARGET_FILE:${prog}>
             -P ${PROJECT_SOURCE_DIR}/cmake/LeewayRunMcuTest.cmake)
@@ -62,11 +64,12 @@ endforeach()
 add_custom_target(mcu_report
   COMMAND ${CMAKE_COMMAND}
     -DFIRMWARE=$<TARGET_FILE:leeway_firmware> -DSELFTEST=$<TARGET_FILE:leeway_selftest>
+    -DSTEP_ONLY=$<TARGET_FILE:leeway_step_only> -DBASELINE=$<TARGET_FILE:leeway_baseline>
     -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM} -DTIMEOUT=${LEEWAY_TIMEOUT} -DQEMU=${LEEWAY_QEMU}
     -DOBJ_DIR=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/leeway_firmware.dir
     -DOUT=${PROJECT_BINARY_DIR}/mcu_report.md
     -P ${PROJECT_SOURCE_DIR}/cmake/LeewayMcuReport.cmake
-  DEPENDS leeway_firmware leeway_selftest
+  DEPENDS leeway_firmware leeway_selftest leeway_step_only leeway_baseline
   USES_TERMINAL
   VERBATIM)
 

@@ -1,73 +1,55 @@
-// leeway firmware for the Cortex-M4F (QEMU mps2-an386): a 10 Hz loop on synthetic sensor data,
-// in float, running the library's blocks the way an autopilot module would. Each block's step
-// sits in its own non-inlined function (leeway_step_*) so that the size report can attribute
+// leeway firmware for the Cortex-M4F (QEMU mps2-an386): the complete 10 Hz autopilot step in
+// float (wind source: the engineered SPSA tracker; guidance: NPFG; heading and altitude holds;
+// position filter), flying a survey against the simulated aircraft of leeway::sim on the same
+// chip (hardware-in-the-loop style: plant at 50 Hz, sensors at their rates). Each block also
+// has a non-inlined entry (leeway_step_*), called once, so that the size report can attribute
 // code to it; leeway_step_10hz is the complete step whose stack high-water mark is measured.
-//
-// Synthetic flight: 16 m/s airspeed, a 150 m orbit flown at constant bank, in a steady wind of
-// (3, -2) m/s (north, east), for 120 s. The check at the end: the published wind is within
-// 0.2 m/s of the truth, and the step never rejected a good reading.
+// The check at the end: the straight-leg mean deviation and the wind error stay within stated
+// bounds (host figures for this flight: about 1-2 m and 1 m/s).
 #include <cmath>
 #include <cstdint>
 
 #include "board.hpp"
-#include "leeway/core.hpp"
+#include "leeway/autopilot/autopilot.hpp"
+#include "leeway/sim/plant.hpp"
 #include "selftest.hpp"
 
 namespace {
 using S = float;
-using leeway::Vector2;
+using Pilot = leeway::Autopilot<S, 16>;
+using Plan = Pilot::Plan;
 
-struct Readings {
-  S heading;                ///< [rad]
-  S true_airspeed;          ///< [m/s]
-  Vector2<S> gnss_velocity; ///< ground velocity north, east [m/s]
-  S wanted_course;          ///< [rad]
-};
-
-struct Outputs {
-  Vector2<S> wind{Vector2<S>::Zero()};  ///< published wind estimate (toward) [m/s]
-  S heading_command{0};                 ///< heading that flies the wanted course [rad]
-  leeway::Status status{leeway::Status::not_initialized};
-};
-
-struct State {
-  Vector2<S> wind_filtered{Vector2<S>::Zero()};
-  bool initialized{false};
-};
-
-State g_state;
+Pilot g_pilot;
+leeway::sim::Plant<S> g_plant;
+Plan g_plan;
 }  // namespace
 
-// 2-D triangle and a first-order low-pass (tau 10 s at 10 Hz): the simplest wind source.
-extern "C" __attribute__((noinline)) leeway::Status leeway_step_triangle(const Readings& in, State& st) {
-  if (!leeway::all_finite(in.heading, in.true_airspeed, in.gnss_velocity)) return leeway::Status::rejected_non_finite;
-  if (!(in.true_airspeed > S(5))) return leeway::Status::rejected_out_of_range;
-  const Vector2<S> raw = leeway::wind_from_triangle(in.gnss_velocity, in.heading, in.true_airspeed);
-  if (!st.initialized) {
-    st.wind_filtered = raw;
-    st.initialized = true;
-  } else {
-    const S k = S(0.1) / (S(10) + S(0.1));
-    st.wind_filtered += k * (raw - st.wind_filtered);
-  }
-  return leeway::Status::ok;
+// The complete 10 Hz step: everything the autopilot runs in flight.
+extern "C" __attribute__((noinline)) leeway::Status leeway_step_10hz(const leeway::AutopilotReadings<S>& in,
+                                                                    leeway::AutopilotOutput<S>& out) {
+  return g_pilot.step(in, S(0.1), out);
 }
 
-// Course to heading through the inverse triangle with the published wind.
-extern "C" __attribute__((noinline)) leeway::Status leeway_step_course_to_heading(S course, S airspeed,
-                                                                                const Vector2<S>& wind, S& heading) {
-  leeway::CourseSolution<S> sol;
-  const leeway::Status st = leeway::heading_for_course(course, airspeed, wind, sol);
-  if (st == leeway::Status::ok) heading = sol.heading;
-  return st;
+// Single blocks, for the size table.
+extern "C" __attribute__((noinline)) leeway::Status leeway_step_tracker(leeway::SpsaWindTracker<S>& t,
+                                                                       const leeway::TrackerReadings<S>& in,
+                                                                       leeway::TrackerOutput<S>& out) {
+  return t.step(in, S(0.1), out);
 }
-
-// The complete 10 Hz step.
-extern "C" __attribute__((noinline)) void leeway_step_10hz(const Readings& in, Outputs& out) {
-  out.status = leeway_step_triangle(in, g_state);
-  if (out.status != leeway::Status::ok) return;
-  out.wind = g_state.wind_filtered;
-  out.status = leeway_step_course_to_heading(in.wanted_course, in.true_airspeed, out.wind, out.heading_command);
+extern "C" __attribute__((noinline)) leeway::Status leeway_step_npfg(const leeway::Npfg<S>& g, const leeway::Vector2<S>& p,
+                                                                    const leeway::LinePath<S>& line,
+                                                                    leeway::NpfgOutput<S>& out) {
+  return g.update_line(p, leeway::Vector2<S>(S(15), S(1)), S(0.05), S(16), line, leeway::Vector2<S>(S(1), S(2)), true,
+                       out);
+}
+extern "C" __attribute__((noinline)) leeway::Status leeway_step_position_filter(leeway::PositionFilter<S>& f,
+                                                                               const leeway::Vector2<S>& p) {
+  (void)f.set_model_velocity(leeway::Vector2<S>(S(16), S(0)));
+  (void)f.predict(S(0.1));
+  return f.update_gnss(p, leeway::Vector2<S>(S(16), S(0)));
+}
+extern "C" __attribute__((noinline)) leeway::Status leeway_step_plant(const leeway::sim::FixedWingCommand<S>& cmd) {
+  return g_plant.step(cmd, S(0.02));
 }
 
 namespace {
@@ -77,40 +59,126 @@ void print_value(const char* label, float v) {
   leeway::mcu::write(leeway::selftest::format_float(buf, v));
   leeway::mcu::write("\n");
 }
+
+leeway::Status setup() {
+  using namespace leeway;
+  SurveyParams<S> sp;
+  sp.line_spacing = S(80);
+  sp.airspeed = S(20);
+  sp.bank_limit = deg_to_rad(S(25));
+  Status st = plan_survey_rectangle<S, 16>(Vector2<S>(S(0), S(0)), S(600), S(240), sp, g_plan);
+  if (st != Status::ok) return st;
+  sim::Plant<S>::Params pp;
+  pp.wind.direction = deg_to_rad(S(60));
+  pp.wind.speed = S(4);
+  pp.wind.turbulence = sim::DrydenTurbulence<S>::Params::of(sim::Turbulence::light);
+  st = g_plant.configure(pp);
+  if (st != Status::ok) return st;
+  sim::Plant<S>::Start start;
+  start.position = Vector3<S>(S(-150), S(0), S(-100));
+  start.airspeed = S(16);
+  st = g_plant.reset(start, 7u);
+  if (st != Status::ok) return st;
+  Pilot::Params ap;
+  ap.guidance = GuidanceLaw::npfg;
+  ap.wind_source = WindSource::tracker_engineered;
+  ap.heading.roll.roll_limit = pp.aircraft.roll_limit;
+  ap.roll.roll_limit = pp.aircraft.roll_limit;
+  ap.npfg.roll_limit = pp.aircraft.roll_limit;
+  ap.npfg.airspeed_max = pp.aircraft.airspeed_max;
+  st = g_pilot.set_params(ap);
+  if (st != Status::ok) return st;
+  return g_pilot.set_mission(g_plan);
+}
+
+// Calls each single-block entry once (their results are checked by the self-tests).
+void touch_blocks() {
+  using namespace leeway;
+  static SpsaWindTracker<S> tracker;
+  TrackerReadings<S> tr;
+  TrackerOutput<S> to;
+  (void)leeway_step_tracker(tracker, tr, to);
+  static Npfg<S> npfg;
+  NpfgOutput<S> no;
+  (void)leeway_step_npfg(npfg, Vector2<S>(S(5), S(3)), LinePath<S>{}, no);
+  static PositionFilter<S> pf;
+  (void)pf.set_params(PositionFilter<S>::Params{});
+  (void)leeway_step_position_filter(pf, Vector2<S>(S(1), S(2)));
+}
 }  // namespace
 
 extern "C" int app_main() {
-  leeway::mcu::write("leeway firmware: 10 Hz loop on synthetic data (float)\n");
-  const Vector2<S> true_wind(S(3), S(-2));
-  const S airspeed = S(16), radius = S(150), dt = S(0.1);
-  const S turn_rate = airspeed / radius;
-  leeway::Pcg32 gen(7u);
-
-  Outputs out;
-  int rejected = 0;
-  const std::uintptr_t sp_at_call = leeway::mcu::stack_pointer();
-  leeway::mcu::paint_stack();
-  for (int k = 0; k < 1200; ++k) {
-    const S heading = leeway::wrap_pi(turn_rate * dt * S(k));
-    Readings in;
-    in.heading = heading + S(0.01) * leeway::normal<S>(gen);
-    in.true_airspeed = airspeed + S(0.3) * leeway::normal<S>(gen);
-    in.gnss_velocity = leeway::ground_velocity(heading, airspeed, true_wind);
-    in.gnss_velocity += Vector2<S>(S(0.1) * leeway::normal<S>(gen), S(0.1) * leeway::normal<S>(gen));
-    in.wanted_course = leeway::course_of(in.gnss_velocity);
-    leeway_step_10hz(in, out);
-    rejected += out.status == leeway::Status::ok ? 0 : 1;
+  using namespace leeway;
+  mcu::write("leeway firmware: autopilot step (NPFG + SPSA tracker) against the simulated aircraft, float\n");
+  if (setup() != Status::ok) {
+    mcu::write("FAIL setup\n");
+    return 1;
   }
-  const std::uintptr_t low = leeway::mcu::stack_low_water();
+  touch_blocks();
+  sim::FixedWingCommand<S> cmd{S(0), S(0), S(16)};
+  AutopilotOutput<S> out;
+  int rejected = 0, samples = 0;
+  S sum_dev = S(0), sum_wind = S(0);
+  std::uintptr_t step_stack = 0;  // deepest stack use of leeway_step_10hz alone
+  bool fresh = true;
+  for (int k = 0; k < 3000 && !out.finished; ++k) {  // at most 300 s
+    const auto& r = g_plant.readings();
+    AutopilotReadings<S> in;
+    in.attitude = r.attitude.attitude;
+    in.body_rates = r.attitude.body_rates;
+    in.attitude_valid = r.attitude.valid;
+    in.gnss_position = r.gnss.position;
+    in.gnss_velocity = r.gnss.velocity;
+    in.gnss_valid = r.gnss.valid;
+    in.gnss_fresh = fresh;
+    in.gnss_age = g_plant.time() - sim::to_seconds<S>(r.gnss.time_of_validity);
+    in.airspeed = r.airspeed.true_airspeed;
+    in.airspeed_valid = r.airspeed.valid;
+    in.baro_altitude = r.baro.altitude;
+    in.baro_valid = r.baro.valid;
+    // Paint the stack before the step and read its high-water mark after it (the first 600
+    // steps: a minute of flight with turns, then the painting stops to keep the run short).
+    const std::uintptr_t sp_at_call = mcu::stack_pointer();
+    if (k < 600) mcu::paint_stack();
+    const Status st = leeway_step_10hz(in, out);
+    if (k < 600) {
+      const std::uintptr_t used = sp_at_call - mcu::stack_low_water();
+      if (used > step_stack) step_stack = used;
+    }
+    if (st == Status::ok) {
+      cmd = sim::FixedWingCommand<S>{out.roll, out.climb_rate, out.airspeed};
+    } else if (st != Status::not_initialized) {
+      ++rejected;
+    }
+    fresh = false;
+    for (int i = 0; i < 5; ++i) {
+      if (leeway_step_plant(cmd) != Status::ok) ++rejected;
+      fresh = fresh || g_plant.readings().gnss.fresh;
+    }
+    if (st == Status::ok && out.imaging && out.time_in_segment > S(10)) {
+      const SurveySegment<S>& seg = g_plan.segments[out.segment];
+      LineProjection<S> lp;
+      if (project_on_line(Vector2<S>(g_plant.truth().position.head<2>()), seg.line.a, seg.line.b, lp) == Status::ok) {
+        sum_dev += std::abs(lp.cross_track);
+        sum_wind += (out.wind.head<2>() - g_plant.wind().total.head<2>()).norm();
+        ++samples;
+      }
+    }
+  }
   char buf[16];
-  leeway::mcu::write("stack high-water of the 10 Hz step: ");
-  leeway::mcu::write(leeway::selftest::format_int(buf, static_cast<long>(sp_at_call - low)));
-  leeway::mcu::write(" bytes\n");
-  print_value("wind north [m/s]: ", out.wind(0));
-  print_value("wind east [m/s]: ", out.wind(1));
-  const S err = (out.wind - true_wind).norm();
-  print_value("wind error [m/s]: ", err);
-  const bool ok = rejected == 0 && err < S(0.2);
-  leeway::mcu::write(ok ? "1 passed, 0 failed\n" : "0 passed, 1 failed\n");
+  mcu::write("stack high-water of the 10 Hz step: ");
+  mcu::write(selftest::format_int(buf, static_cast<long>(step_stack)));
+  mcu::write(" bytes\n");
+  const S dev = samples > 0 ? sum_dev / S(samples) : S(1e9f);
+  const S werr = samples > 0 ? sum_wind / S(samples) : S(1e9f);
+  print_value("straight-leg mean deviation [m]: ", dev);
+  print_value("mean wind error [m/s]: ", werr);
+  mcu::write("straight-leg samples: ");
+  mcu::write(selftest::format_int(buf, samples));
+  mcu::write("\n");
+  // Bounds: 3 m and 2 m/s (the host flies this survey at about 1-2 m and 1 m/s; float must not
+  // be much worse), at least 1000 samples (the survey's lines), no rejected step.
+  const bool ok = rejected == 0 && samples > 1000 && dev < S(3) && werr < S(2) && out.finished;
+  mcu::write(ok ? "1 passed, 0 failed\n" : "0 passed, 1 failed\n");
   return ok ? 0 : 1;
 }

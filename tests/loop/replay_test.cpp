@@ -64,6 +64,43 @@ TEST_CASE("the score reproduces the reference figures of the four ALFA flights w
   CHECK(prediction_score(short_flight, zero_wind(short_flight), 10.0).pairs == 100u);
 }
 
+TEST_CASE("the WindEkf beats the autopilot and both low-passes at H = 10 s", "[replay]") {
+  // leeway's WindEkf with PX4's defaults, no per-file tuning. Measured at H = 10 s on the three
+  // files long enough to judge (15-53-31_1, 16-29-45, 16-39-00_3): 2.00, 1.76, 2.45 m/s against
+  // the best reference 2.07, 1.80, 2.83 (the 10 s / 30 s low-passes and the autopilot). The
+  // test asserts the figure to 0.02 m/s (the code is deterministic; the margin covers compiler
+  // and sanitizer builds) and that it beats every reference on the file.
+  const int files[3] = {0, 2, 3};
+  const double measured[3] = {2.00, 1.76, 2.45};
+  for (int i = 0; i < 3; ++i) {
+    const FlightLog f = load_alfa(alfa(kFiles[files[i]]));
+    const double ekf = prediction_score(f, wind_ekf(f), 10.0).rms;
+    INFO(kFiles[files[i]] << ": WindEkf " << ekf);
+    CHECK(ekf == Approx(measured[i]).margin(0.02));
+    for (const WindTrack& ref : {autopilot_wind(f), low_pass(f, 10.0), low_pass(f, 30.0)}) {
+      INFO(ref.key);
+      CHECK(ekf < prediction_score(f, ref, 10.0).rms);
+    }
+  }
+}
+
+TEST_CASE("without airspeed, the GNSS-only mode beats zero wind at H = 10 s", "[replay]") {
+  // The two public files without an airspeed sensor. Measured at H = 10 s: 3.38 and 2.32 m/s
+  // against zero wind 3.48 and 3.24 m/s (zero wind predicts with the mean ground speed as
+  // airspeed; GNSS-only with its own airspeed estimate).
+  const char* files[2] = {"alfa_carbonZ_2018-07-18-12-10-11_no_ground_truth.csv",
+                          "alfa_carbonZ_2018-10-05-15-52-12_1_no_failure.csv"};
+  const double measured[2] = {3.38, 2.32};
+  for (int i = 0; i < 2; ++i) {
+    const FlightLog f = load_alfa(alfa(files[i]));
+    REQUIRE_FALSE(f.has_airspeed);
+    const double g = prediction_score(f, gnss_only(f), 10.0).rms;
+    INFO(files[i] << ": GNSS-only " << g);
+    CHECK(g == Approx(measured[i]).margin(0.02));
+    CHECK(g < prediction_score(f, zero_wind(f), 10.0).rms);
+  }
+}
+
 TEST_CASE("files without an airspeed sensor are recognized", "[replay]") {
   const FlightLog f = load_alfa(alfa("alfa_carbonZ_2018-10-05-15-52-12_1_no_failure.csv"));
   CHECK_FALSE(f.has_airspeed);

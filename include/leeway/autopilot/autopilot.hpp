@@ -23,7 +23,9 @@
 #include "leeway/guidance/path.hpp"
 #include "leeway/guidance/survey.hpp"
 #include "leeway/guidance/vector_field.hpp"
+#include "leeway/wind/gnss_wind_estimator.hpp"
 #include "leeway/wind/spsa_wind_tracker.hpp"
+#include "leeway/wind/wind_ekf.hpp"
 
 namespace leeway {
 
@@ -38,8 +40,11 @@ enum class GuidanceLaw : std::uint8_t {
 enum class WindSource : std::uint8_t {
   none,      ///< zero wind
   triangle,  ///< 2-D triangle (GNSS velocity - airspeed along heading), low-passed
+  wind_ekf,  ///< air-data wind EKF (airspeed + synthetic sideslip), as stock PX4: the paper's baseline
+  gnss_only, ///< wind and airspeed from GNSS velocity and heading in turns (no airspeed sensor needed)
   tracker_paper,       ///< the SPSA wind tracker, section 4.3.2 as printed
   tracker_engineered,  ///< the SPSA wind tracker on the measured model mismatch
+  tracker_warm,        ///< the engineered tracker, warm-started from the WindEkf until it has converged
   oracle,    ///< the true wind, handed in by the simulation: the bound on any estimate
 };
 
@@ -58,8 +63,11 @@ constexpr const char* to_string(WindSource w) noexcept {
   switch (w) {
     case WindSource::none: return "none";
     case WindSource::triangle: return "triangle";
+    case WindSource::wind_ekf: return "wind_ekf";
+    case WindSource::gnss_only: return "gnss_only";
     case WindSource::tracker_paper: return "tracker_paper";
     case WindSource::tracker_engineered: return "tracker_engineered";
+    case WindSource::tracker_warm: return "tracker_warm";
     case WindSource::oracle: return "oracle";
   }
   return "unknown";
@@ -127,11 +135,13 @@ class Autopilot {
     typename AltitudeHold<Scalar>::Params altitude_hold{};
     typename PositionFilter<Scalar>::Params position{};
     typename SpsaWindTracker<Scalar>::Params tracker{};  ///< form set from wind_source
+    typename WindEkf<Scalar>::Params wind_ekf{};
+    typename GnssWindEstimator<Scalar>::Params gnss_only{};
     bool valid() const noexcept {
       return all_finite(cruise_airspeed, altitude, triangle_time_constant, min_airspeed, max_dt) &&
              cruise_airspeed > Scalar(0) && triangle_time_constant > Scalar(0) && min_airspeed >= Scalar(0) &&
              max_dt > Scalar(0) && l1.valid() && vector_field.valid() && npfg_params().valid() && heading.valid() && roll.valid() &&
-             altitude_hold.valid() && position.valid() && tracker.valid();
+             altitude_hold.valid() && position.valid() && tracker.valid() && wind_ekf.valid() && gnss_only.valid();
     }
     /// The NPFG parameters as used: nominal airspeed = cruise airspeed.
     typename Npfg<Scalar>::Params npfg_params() const noexcept {
@@ -156,6 +166,8 @@ class Autopilot {
     tp.form = p.wind_source == WindSource::tracker_paper ? TrackerForm::paper : TrackerForm::engineered;
     tp.engineered.nominal_airspeed = p.cruise_airspeed;
     (void)tracker_.set_params(tp);
+    (void)wind_ekf_.set_params(p.wind_ekf);
+    (void)gnss_only_.set_params(p.gnss_only);
     params_ = p;
     return Status::ok;
   }
@@ -281,8 +293,31 @@ class Autopilot {
         wind_(2) = Scalar(0);
         return Status::ok;
       }
+      case WindSource::wind_ekf: {
+        const Status st = run_wind_ekf(in, dt);
+        if (wind_ekf_.initialized()) {
+          wind_ << wind_ekf_.wind(), Scalar(0);
+          airspeed_scale_ = wind_ekf_.scale() > Scalar(0) ? Scalar(1) / wind_ekf_.scale() : Scalar(1);
+        }
+        return st;
+      }
+      case WindSource::gnss_only: {
+        if (gnss_only_.initialized()) (void)gnss_only_.predict(dt);
+        if (!in.gnss_valid || !in.gnss_fresh || !in.attitude_valid) return Status::not_observable;
+        const Status up = gnss_only_.update(Vector2<Scalar>(in.gnss_velocity.template head<2>()), heading);
+        Vector2<Scalar> w;
+        Scalar va = Scalar(0);
+        const Status est = gnss_only_.estimate(w, va);
+        if (est == Status::ok) {
+          wind_ << w, Scalar(0);
+          if (!have_airspeed) estimated_airspeed_ = va;
+        }
+        return up != Status::ok ? up : est;
+      }
       case WindSource::tracker_paper:
-      case WindSource::tracker_engineered: {
+      case WindSource::tracker_engineered:
+      case WindSource::tracker_warm: {
+        if (params_.wind_source == WindSource::tracker_warm) (void)run_wind_ekf(in, dt);
         TrackerReadings<Scalar> tr;
         tr.attitude = in.attitude;
         tr.attitude_valid = in.attitude_valid;
@@ -308,15 +343,35 @@ class Autopilot {
         if (st == Status::rejected_non_finite || st == Status::rejected_bad_dt) return st;
         wind_ = to.wind;
         guidance_wind_ = to.control;
-        if (params_.wind_source == WindSource::tracker_engineered) {
+        if (params_.wind_source != WindSource::tracker_paper) {
           airspeed_scale_ = to.airspeed_scale;
           heading_bias_ = to.heading_bias;
           estimated_airspeed_ = to.airspeed;
+        }
+        if (params_.wind_source == WindSource::tracker_warm && !to.converged && wind_ekf_.initialized()) {
+          // Until the tracker's window can estimate, fly the WindEkf's wind and start the
+          // tracker from it.
+          wind_ << wind_ekf_.wind(), Scalar(0);
+          guidance_wind_ = wind_;
+          (void)tracker_.warm_start(wind_);
         }
         return st;
       }
     }
     return Status::invalid_params;
+  }
+
+  // The WindEkf cycle, as PX4's wind estimator runs it: predict, then fuse the true airspeed
+  // and a synthetic zero sideslip on each fresh GNSS fix.
+  Status run_wind_ekf(const Readings& in, Scalar dt) noexcept {
+    if (wind_ekf_.initialized()) (void)wind_ekf_.predict(dt);
+    if (!in.gnss_valid || !in.gnss_fresh || !in.attitude_valid) return Status::not_observable;
+    if (!in.airspeed_valid) return Status::not_observable;
+    const Quaternion<Scalar> q = quat_from_euler(in.attitude);
+    const Status a = wind_ekf_.fuse_airspeed(in.gnss_velocity, q, in.airspeed);
+    if (!wind_ekf_.initialized()) return a;
+    const Status b = wind_ekf_.fuse_sideslip(in.gnss_velocity, q);
+    return a != Status::ok ? a : b;
   }
 
   // Switches to the next segment once the active one has been flown past its end.
@@ -392,6 +447,8 @@ class Autopilot {
   AltitudeHold<Scalar> alt_{};
   PositionFilter<Scalar> position_{};
   SpsaWindTracker<Scalar> tracker_{};
+  WindEkf<Scalar> wind_ekf_{};
+  GnssWindEstimator<Scalar> gnss_only_{};
   Vector3<Scalar> wind_{Vector3<Scalar>::Zero()};           ///< published estimate
   Vector3<Scalar> guidance_wind_{Vector3<Scalar>::Zero()};  ///< what the guidance flies with (paper tracker: + trial perturbation)
   Scalar airspeed_scale_{1};        ///< true / measured airspeed, from the wind source

@@ -1,0 +1,57 @@
+// The complete 10 Hz step alone, for the size and stack table: an ELF whose loop calls only
+// the autopilot step (NPFG, engineered SPSA tracker warm-started from the WindEkf, which runs
+// too; position filter; heading and altitude holds) on synthetic readings of a level orbit in
+// a steady wind. baseline.cpp is the same program without the step: the difference of their
+// text is the step's code, libm included.
+#include <cmath>
+
+#include "board.hpp"
+#include "leeway/autopilot/autopilot.hpp"
+#include "selftest.hpp"
+#include "synthetic_flight.hpp"
+
+namespace {
+using S = float;
+leeway::Autopilot<S, 16> g_pilot;
+leeway::SurveyPlan<S, 16> g_plan;
+}  // namespace
+
+extern "C" __attribute__((noinline)) leeway::Status leeway_step_10hz(const leeway::AutopilotReadings<S>& in,
+                                                                    leeway::AutopilotOutput<S>& out) {
+  return g_pilot.step(in, S(0.1), out);
+}
+
+extern "C" int app_main() {
+  using namespace leeway;
+  leeway::mcu::write("leeway step-only firmware (float)\n");
+  SurveyParams<S> sp;
+  if (plan_survey_rectangle<S, 16>(Vector2<S>(S(0), S(0)), S(600), S(240), sp, g_plan) != Status::ok) return 1;
+  Autopilot<S, 16>::Params ap;
+  ap.guidance = GuidanceLaw::npfg;
+  ap.wind_source = WindSource::tracker_warm;
+  if (g_pilot.set_params(ap) != Status::ok || g_pilot.set_mission(g_plan) != Status::ok) return 1;
+  mcu::SyntheticFlight flight;
+  AutopilotOutput<S> out;
+  std::uintptr_t used_max = 0;
+  int ok_steps = 0;
+  for (int k = 0; k < 1200; ++k) {
+    const AutopilotReadings<S> in = flight.next();
+    const std::uintptr_t sp_at_call = mcu::stack_pointer();
+    mcu::paint_stack();
+    ok_steps += leeway_step_10hz(in, out) == Status::ok ? 1 : 0;
+    const std::uintptr_t used = sp_at_call - mcu::stack_low_water();
+    if (used > used_max) used_max = used;
+  }
+  char buf[16];
+  mcu::write("stack high-water of the 10 Hz step: ");
+  mcu::write(selftest::format_int(buf, static_cast<long>(used_max)));
+  mcu::write(" bytes\n");
+  const float err = (out.wind.head<2>() - flight.wind()).norm();
+  mcu::write("wind error [m/s]: ");
+  mcu::write(selftest::format_float(buf, err));
+  mcu::write("\n");
+  // The orbit makes wind and air-data errors observable: the published wind within 0.5 m/s.
+  const bool pass = ok_steps > 1100 && err < 0.5f;
+  mcu::write(pass ? "1 passed, 0 failed\n" : "0 passed, 1 failed\n");
+  return pass ? 0 : 1;
+}
