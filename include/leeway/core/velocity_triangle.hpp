@@ -44,8 +44,9 @@ struct CourseSolution {
 /// ground speed = V_a cos(crab) + w_a.
 ///
 /// Returns rejected_non_finite for a non-finite input, rejected_out_of_range for airspeed
-/// <= 0, and infeasible when the crosswind exceeds the airspeed or the ground speed along the
-/// course would not be positive (a head wind at or above airspeed). `out` is written only on ok.
+/// <= 0 or a ground speed that overflows, and infeasible when the crosswind exceeds the
+/// airspeed or the ground speed along the course would not be positive (a head wind at or above
+/// airspeed). `out` is written only on ok.
 template <class Scalar>
 [[nodiscard]] inline Status heading_for_course(Scalar course, Scalar airspeed, const Vector2<Scalar>& wind,
                                                CourseSolution<Scalar>& out) noexcept {
@@ -58,6 +59,7 @@ template <class Scalar>
   if (!(std::abs(ratio) <= Scalar(1))) return Status::infeasible;
   const Scalar crab = std::asin(ratio);
   const Scalar vg = airspeed * std::cos(crab) + w_along;
+  if (!is_finite(vg)) return Status::rejected_out_of_range;  // finite inputs near the float limit
   if (!(vg > Scalar(0))) return Status::infeasible;
   out.heading = wrap_pi(course + crab);
   out.ground_speed = vg;

@@ -68,7 +68,8 @@ class L1Guidance {
   /// Follows the directed line a -> b from position p with ground velocity v (north, east).
   /// Behind a and farther than L1 from it, flies toward a (ArduPlane's rule). Returns
   /// rejected_non_finite, rejected_bad_dt (dt <= 0 or > max_dt), degenerate_geometry for
-  /// coinciding a, b; on rejection neither the integrator nor `out` change.
+  /// coinciding a, b, rejected_out_of_range when finite inputs overflow the command; on
+  /// rejection neither the integrator nor `out` change.
   [[nodiscard]] Status update_line(const Vector2<Scalar>& p, const Vector2<Scalar>& v, const LinePath<Scalar>& line,
                                    Scalar dt, L1Output<Scalar>& out) noexcept {
     if (!all_finite(p, v, line.a, line.b, dt)) return Status::rejected_non_finite;
@@ -99,7 +100,10 @@ class L1Guidance {
     }
     eta = clamp(eta, -half_pi<Scalar>, half_pi<Scalar>);
     const Scalar k = Scalar(4) * params_.damping * params_.damping;
-    out.lateral_accel = k * vg * vg / l1 * std::sin(eta);
+    const Scalar accel = k * vg * vg / l1 * std::sin(eta);
+    // Finite inputs near the float limit (speeds, distances) overflow: rejected, nothing written.
+    if (!all_finite(accel, eta, l1, pp.cross_track, integ)) return Status::rejected_out_of_range;
+    out.lateral_accel = accel;
     out.eta = eta;
     out.l1_distance = l1;
     out.cross_track = pp.cross_track;
@@ -143,7 +147,9 @@ class L1Guidance {
     const Scalar centripetal = vg < Scalar(0.1) ? Scalar(0) : vt * vt / r_eff;
     const Scalar a_circle = dir * (pd + centripetal);
     const bool use_capture = err > Scalar(0) && dir * a_capture < dir * a_circle;
-    out.lateral_accel = use_capture ? a_capture : a_circle;
+    const Scalar accel = use_capture ? a_capture : a_circle;
+    if (!all_finite(accel, eta, l1, err)) return Status::rejected_out_of_range;  // overflow, as update_line
+    out.lateral_accel = accel;
     out.eta = eta;
     out.l1_distance = l1;
     out.cross_track = dir * (orbit.radius - dist);

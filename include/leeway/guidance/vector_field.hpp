@@ -56,7 +56,8 @@ class VectorFieldGuidance {
 
   /// Line field: chi_c = chi_q - chi_inf (2/pi) atan(k e). p position, v ground velocity
   /// (for the rate feed-forward), airspeed > 0, wind (north, east). Returns
-  /// rejected_non_finite, rejected_out_of_range (airspeed <= 0), degenerate_geometry; `out`
+  /// rejected_non_finite, rejected_out_of_range (airspeed <= 0, or finite inputs so large the
+  /// command overflows), degenerate_geometry; `out`
   /// written on ok (with feasible = false and the best-effort heading when the wind wins).
   [[nodiscard]] Status update_line(const Vector2<Scalar>& p, const Vector2<Scalar>& v, const LinePath<Scalar>& line,
                                    Scalar airspeed, const Vector2<Scalar>& wind,
@@ -72,8 +73,7 @@ class VectorFieldGuidance {
     const Scalar course = std::atan2(t(1), t(0)) - gain * std::atan(ke);
     const Scalar e_rate = t(0) * v(1) - t(1) * v(0);
     const Scalar rate = -gain * params_.k_line * e_rate / (Scalar(1) + ke * ke);
-    finish(course, rate, pp.cross_track, airspeed, wind, out);
-    return Status::ok;
+    return finish(course, rate, pp.cross_track, airspeed, wind, out);
   }
 
   /// Orbit field: chi_c = gamma + lambda (pi/2 + atan(k_orbit (d - rho) / rho)), gamma the
@@ -95,13 +95,25 @@ class VectorFieldGuidance {
     const Scalar gamma_rate = (u(0) * v(1) - u(1) * v(0)) / d;
     const Scalar d_rate = v.dot(u);
     const Scalar rate = gamma_rate + dir * params_.k_orbit * d_rate / (orbit.radius * (Scalar(1) + x * x));
-    finish(course, rate, dir * (orbit.radius - d), airspeed, wind, out);
-    return Status::ok;
+    return finish(course, rate, dir * (orbit.radius - d), airspeed, wind, out);
   }
 
  private:
-  static void finish(Scalar course, Scalar rate, Scalar cross_track, Scalar airspeed, const Vector2<Scalar>& wind,
-                     VectorFieldOutput<Scalar>& out) noexcept {
+  // Fills `result` into a local and writes it only when finite: finite inputs near the float
+  // limit overflow (rejected_out_of_range, `result` unchanged).
+  static Status finish(Scalar course, Scalar rate, Scalar cross_track, Scalar airspeed, const Vector2<Scalar>& wind,
+                       VectorFieldOutput<Scalar>& result) noexcept {
+    VectorFieldOutput<Scalar> out;
+    fill(course, rate, cross_track, airspeed, wind, out);
+    if (!all_finite(out.course_command, out.course_rate, out.heading_rate, out.heading_command, out.crab,
+                    out.ground_speed, out.cross_track))
+      return Status::rejected_out_of_range;
+    result = out;
+    return Status::ok;
+  }
+
+  static void fill(Scalar course, Scalar rate, Scalar cross_track, Scalar airspeed, const Vector2<Scalar>& wind,
+                   VectorFieldOutput<Scalar>& out) noexcept {
     out.course_command = wrap_pi(course);
     out.course_rate = rate;
     out.cross_track = cross_track;
