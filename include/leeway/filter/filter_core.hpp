@@ -104,7 +104,8 @@ class FilterCore {
 
   /// Sets the state and covariance. P0 must be finite and symmetric (to 1e-6 relative),
   /// with a non-negative diagonal and |P_ij| <= sqrt(P_ii P_jj); it is symmetrized and
-  /// bounded on the way in. Returns rejected_non_finite / rejected_out_of_range otherwise.
+  /// bounded on the way in. Returns rejected_non_finite / rejected_out_of_range otherwise
+  /// (also for finite entries so large that the symmetrization overflows).
   [[nodiscard]] Status init(const StateVector& x0, const StateMatrix& p0) noexcept {
     if (!all_finite(x0, p0)) return Status::rejected_non_finite;
     for (int i = 0; i < Nx; ++i) {
@@ -118,6 +119,9 @@ class FilterCore {
     StateMatrix p = p0;
     symmetrize(p);
     bounds_.apply(p);
+    // Finite entries near the float limit overflow in (P + P^T) / 2 (and in the sqrt(P_ii P_jj)
+    // test above, which then passes): rejected, nothing changed.
+    if (!finite_result(x0, p)) return Status::rejected_out_of_range;
     x_ = x0;
     p_ = p;
     initialized_ = true;
