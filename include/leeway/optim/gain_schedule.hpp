@@ -67,8 +67,8 @@ class GainSchedule {
 
   /// The gains of iteration k (k >= 0), as the optimizer asks for them: k = 0, 1, 2, ... For
   /// consecutive k the decaying gains are carried forward, a_k = a_{k-1} (1 - 1/(k+1+A))^alpha
-  /// and c_k = c_{k-1} (1 - 1/(k+1))^gamma, each factor by a 4-term series once its base is
-  /// at least 64 (float) or 4096 (double) so the series is exact to rounding, and re-anchored
+  /// and c_k = c_{k-1} (1 - 1/(k+1))^gamma, each factor by a series once its base is at least
+  /// 64, with enough terms to be exact to rounding, and re-anchored
   /// on exact() every 64 iterations: no pow call in 63 of 64 iterations, and a relative
   /// difference from exact(k) of at most 63 roundings (below 1e-5 in float, 2e-14 in double).
   SpsaGains<Scalar> at(long k) noexcept {
@@ -104,14 +104,36 @@ class GainSchedule {
   const Params& params() const noexcept { return p_; }
 
  private:
-  // Smallest base 1/t for the series: t^5/5 below half an ulp of 1.
-  static constexpr Scalar series_from = std::numeric_limits<Scalar>::digits <= 24 ? Scalar(64) : Scalar(4096);
+  // Smallest base 1/t for the series (t <= 1/64).
+  static constexpr Scalar series_from = Scalar(64);
 
-  // (1 - t)^e = exp(e log(1 - t)) by 4-term series of log and exp (t <= 1/64, e <= 2).
+  // (1 - t)^e = exp(e log(1 - t)) by the series of log and exp, t <= 1/64, |e| <= 2, with
+  // enough terms that the truncation is below half an ulp: float 4 + 4 terms (t^5/5 ~ 2e-10),
+  // double 9 + 8 (t^10/10 ~ 1e-19, z^9/9! ~ 1e-19 for |z| <= 1/32).
   static Scalar power_of_one_minus(Scalar t, Scalar e) noexcept {
-    const Scalar l = -t * (Scalar(1) + t * (Scalar(0.5) + t * (Scalar(1) / Scalar(3) + t * Scalar(0.25))));
-    const Scalar z = e * l;
-    return Scalar(1) + z * (Scalar(1) + z * (Scalar(0.5) + z * (Scalar(1) / Scalar(6) + z * (Scalar(1) / Scalar(24)))));
+    if constexpr (std::numeric_limits<Scalar>::digits <= 24) {
+      const Scalar l = -t * (Scalar(1) + t * (Scalar(0.5) + t * (Scalar(1) / Scalar(3) + t * Scalar(0.25))));
+      const Scalar z = e * l;
+      return Scalar(1) +
+             z * (Scalar(1) + z * (Scalar(0.5) + z * (Scalar(1) / Scalar(6) + z * (Scalar(1) / Scalar(24)))));
+    } else {
+      // log(1 - t) = -t (1 + t/2 + ... + t^8/9); exp(z) = sum z^n/n!, n <= 8 (Horner).
+      const Scalar l = Scalar(1) +
+                       t * (Scalar(0.5L) +
+                            t * (Scalar(1.0L / 3) +
+                                 t * (Scalar(0.25L) +
+                                      t * (Scalar(0.2L) +
+                                           t * (Scalar(1.0L / 6) +
+                                                t * (Scalar(1.0L / 7) + t * (Scalar(0.125L) + t * Scalar(1.0L / 9))))))));
+      const Scalar z = -e * t * l;
+      return Scalar(1) +
+             z * (Scalar(1) +
+                  z * (Scalar(0.5L) +
+                       z * (Scalar(1.0L / 6) +
+                            z * (Scalar(1.0L / 24) +
+                                 z * (Scalar(1.0L / 120) +
+                                      z * (Scalar(1.0L / 720) + z * (Scalar(1.0L / 5040) + z * Scalar(1.0L / 40320))))))));
+    }
   }
 
   Params p_;
