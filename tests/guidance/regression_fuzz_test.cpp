@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "leeway/guidance/l1_guidance.hpp"
+#include "leeway/guidance/npfg.hpp"
 #include "leeway/guidance/vector_field.hpp"
 #include "support/no_alloc.hpp"
 
@@ -63,4 +64,36 @@ TEMPLATE_TEST_CASE("fuzz_vector_field: a course rate that overflows is rejected,
           Status::ok);
   CHECK(out.course_command == Approx(std::atan2(1.0, 1.0)).epsilon(1e-6));
   CHECK(out.course_rate == S(0));
+}
+
+TEST_CASE("fuzz_npfg: an infeasible wind near sqrt(float max) still gives a unit heading direction", "[npfg][fuzz]") {
+  using S = float;
+  // Found by fuzz_npfg: wind (1e-45, sqrt(max)) across a course north. The course is infeasible
+  // and the heading stage normalizes (sqrt(w^2 - Va^2) b - w), whose squared norm overflows:
+  // normalized() returned (0, 0), a heading of atan2(0, 0) = 0 with Status::ok.
+  Npfg<S> g;
+  NpfgHeading<S> h;
+  const Vector2<S> wind(std::numeric_limits<S>::denorm_min(), std::sqrt(std::numeric_limits<S>::max()));
+  REQUIRE_NO_ALLOCATION({ REQUIRE(g.course_to_heading(S(0), wind, h) == Status::ok); });
+  CHECK_FALSE(h.feasible);
+  CHECK(h.air_direction.norm() == Approx(1.0).epsilon(1e-5));
+  // sqrt(w^2 - Va^2) ~ |w|: the air vector is (|w|, -|w|)/sqrt 2 up to 1e-18 relative.
+  CHECK(h.air_direction(0) == Approx(std::sqrt(0.5)).epsilon(1e-5));
+  CHECK(h.air_direction(1) == Approx(-std::sqrt(0.5)).epsilon(1e-5));
+}
+
+TEMPLATE_TEST_CASE("fuzz_npfg: a heading-loop gain that overflows is rejected", "[npfg][fuzz]", float, double) {
+  using S = TestType;
+  // Found by fuzz_npfg: a period of the smallest subnormal makes the gain 4 pi damping / period
+  // infinite, and the acceleration inf (or NaN at zero error) with Status::ok.
+  Npfg<S> g;
+  S accel = S(123);
+  REQUIRE_NO_ALLOCATION({
+    CHECK(g.heading_to_lateral_accel(S(1), S(0), S(20), std::numeric_limits<S>::denorm_min(), accel) ==
+          Status::rejected_out_of_range);
+  });
+  CHECK(accel == S(123));
+  // The ordinary case: (4 pi 0.7 / 10) x 20 x sin(1) m/s^2.
+  REQUIRE(g.heading_to_lateral_accel(S(1), S(0), S(20), S(10), accel) == Status::ok);
+  CHECK(accel == Approx(4.0 * 3.14159265358979 * 0.7 / 10.0 * 20.0 * std::sin(1.0)).epsilon(1e-5));
 }

@@ -90,13 +90,17 @@ class Npfg {
   const Params& params() const noexcept { return params_; }
 
   /// Stage 1 on a path point (from LinePath / OrbitPath::evaluate): the course command.
-  /// ground_velocity and wind (north, east) [m/s]. rejected_non_finite; `out` written on ok.
+  /// ground_velocity and wind (north, east) [m/s]. rejected_non_finite, rejected_out_of_range
+  /// (finite inputs so large the result overflows); `out` written on ok.
   [[nodiscard]] Status guide(const PathPoint<Scalar>& pp, const Vector2<Scalar>& ground_velocity,
                              const Vector2<Scalar>& wind, NpfgCourse<Scalar>& out) const noexcept {
     if (!all_finite(pp.tangent, pp.curvature, pp.cross_track, ground_velocity, wind)) {
       return Status::rejected_non_finite;
     }
-    course_stage(pp, ground_velocity, wind, out);
+    NpfgCourse<Scalar> c;
+    course_stage(pp, ground_velocity, wind, c);
+    if (!course_finite(c)) return Status::rejected_out_of_range;  // finite inputs that overflow
+    out = c;
     return Status::ok;
   }
 
@@ -104,11 +108,15 @@ class Npfg {
   /// `bearing` in `wind`. The airspeed reference is the nominal airspeed, raised to keep
   /// min_ground_speed along the course (V_min = sqrt((V_g,min - w_along)^2 + w_cross^2)), at
   /// most airspeed_max. When the course cannot be flown even then, the heading that loses
-  /// least ground (PX4's mitigation). rejected_non_finite; `out` written on ok.
+  /// least ground (PX4's mitigation). rejected_non_finite, rejected_out_of_range (a wind so
+  /// large the result overflows); `out` written on ok.
   [[nodiscard]] Status course_to_heading(const Vector2<Scalar>& bearing, const Vector2<Scalar>& wind,
                                          NpfgHeading<Scalar>& out) const noexcept {
     if (!all_finite(bearing, wind)) return Status::rejected_non_finite;
-    heading_stage(bearing, wind, out);
+    NpfgHeading<Scalar> h;
+    heading_stage(bearing, wind, h);
+    if (!all_finite(h.air_direction, h.airspeed_reference, h.min_airspeed)) return Status::rejected_out_of_range;
+    out = h;
     return Status::ok;
   }
 
@@ -126,8 +134,10 @@ class Npfg {
                                                 Scalar& accel) const noexcept {
     if (!all_finite(heading_command, heading, speed, period)) return Status::rejected_non_finite;
     if (!(speed > Scalar(0)) || !(period > Scalar(0))) return Status::rejected_out_of_range;
-    accel = loop(Vector2<Scalar>(std::cos(heading_command), std::sin(heading_command)),
-                 Vector2<Scalar>(std::cos(heading), std::sin(heading)), speed, period);
+    const Scalar a = loop(Vector2<Scalar>(std::cos(heading_command), std::sin(heading_command)),
+                          Vector2<Scalar>(std::cos(heading), std::sin(heading)), speed, period);
+    if (!is_finite(a)) return Status::rejected_out_of_range;  // a tiny period or huge speed overflows
+    accel = a;
     return Status::ok;
   }
 
@@ -164,7 +174,7 @@ class Npfg {
   /// evaluate), as PX4's guideToPath takes the closest point and tangent. Statuses as
   /// update_line without the geometry ones.
   [[nodiscard]] Status update(const PathPoint<Scalar>& pp, const Vector2<Scalar>& vg, Scalar heading, Scalar airspeed,
-                              const Vector2<Scalar>& wind, bool wind_valid, NpfgOutput<Scalar>& out) const noexcept {
+                              const Vector2<Scalar>& wind, bool wind_valid, NpfgOutput<Scalar>& result) const noexcept {
     // One finiteness test for all eleven inputs: a NaN or an infinity makes the sum non-finite
     // (inf - inf is NaN). Finite inputs near the largest float could overflow it; no physical
     // input is that large, and such a call is rejected too.
@@ -175,7 +185,9 @@ class Npfg {
     const Scalar gs2 = vg.squaredNorm();
     const bool use_wind = wind_valid && wind.squaredNorm() > Scalar(0);
     if (!use_wind && !(gs2 > Scalar(0.01))) return Status::rejected_out_of_range;
-    // All inputs checked: the stages below cannot fail, so they write `out` directly.
+    // The stages write a local output, handed out only when finite: finite inputs near the
+    // float limit overflow (rejected_out_of_range, `result` unchanged).
+    NpfgOutput<Scalar> out;
     const Vector2<Scalar> w = use_wind ? wind : Vector2<Scalar>::Zero();
     course_stage(pp, vg, w, out.course);
     Scalar a_fb;
@@ -194,11 +206,19 @@ class Npfg {
     out.lateral_accel = a_fb + out.course.lateral_accel_ff;
     out.roll_setpoint = clamp(std::atan(out.lateral_accel / gravity<Scalar>), -params_.roll_limit, params_.roll_limit);
     out.wind_used = use_wind;
+    if (!course_finite(out.course) || !all_finite(out.heading.air_direction, out.heading.airspeed_reference,
+                                                  out.heading.min_airspeed, out.lateral_accel, out.roll_setpoint))
+      return Status::rejected_out_of_range;
+    result = out;
     return Status::ok;
   }
 
  private:
   static Scalar cross(const Vector2<Scalar>& a, const Vector2<Scalar>& b) noexcept { return a(0) * b(1) - a(1) * b(0); }
+  static bool course_finite(const NpfgCourse<Scalar>& c) noexcept {
+    return all_finite(c.bearing, c.lateral_accel_ff, c.track_error_bound, c.adapted_period, c.look_ahead_angle,
+                      c.track_proximity, c.feasibility, c.feasibility_on_track, c.cross_track);
+  }
   static Scalar max_of(Scalar a, Scalar b) noexcept { return a < b ? b : a; }
 
   void course_stage(const PathPoint<Scalar>& pp, const Vector2<Scalar>& ground_velocity, const Vector2<Scalar>& wind,
@@ -262,7 +282,9 @@ class Npfg {
       const Scalar along = std::sqrt(max_of(va * va - wc * wc, Scalar(0)));
       air = (along * b + wc * Vector2<Scalar>(-b(1), b(0))) / va;  // cancels the wind across b
     } else {
-      air = (std::sqrt(max_of(ws2 - va * va, Scalar(0))) * b - wind).normalized();
+      // stableNormalized: at winds near sqrt(float max) the squared norm overflows and
+      // normalized() returns a zero vector (found by fuzz_npfg).
+      air = (std::sqrt(max_of(ws2 - va * va, Scalar(0))) * b - wind).stableNormalized();
     }
     out.air_direction = air;
     out.airspeed_reference = va;

@@ -498,7 +498,7 @@ class Spsa {
   /// average, plus 1 with blocking (and 1 more, once, for the reference at x0).
   long evaluations_per_iteration() const noexcept {
     const int each = p_.form == GradientForm::two_measurement ? (SecondOrder ? 4 : 2) : 1;
-    return static_cast<long>(each * p_.averages + (p_.blocking ? 1 : 0));
+    return static_cast<long>(each) * p_.averages + (p_.blocking ? 1 : 0);
   }
 
   /// The current iterate theta_k.
