@@ -2,7 +2,7 @@
 # Static analysis run by .ci/run: clang-tidy (the checked-in .clang-tidy) on every public header,
 # each through a one-line translation unit that includes it, and on the examples through their
 # compile database; then cppcheck on the headers (suppressions: tests/fuzz/cppcheck.supp, each
-# justified there). Fails on any finding. Build dir: build/tidy. Usage: static_analysis.sh [jobs]
+# justified there; none needed so far, so the file is empty). Fails on any finding. Build dir: build/tidy. Usage: static_analysis.sh [jobs]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 jobs=${1:-2}
@@ -35,5 +35,6 @@ echo "$examples" | xargs -P "$jobs" -n 1 "$tidy" --quiet -p "$out" 2> >(grep -v 
 
 echo "cppcheck: include/leeway"
 cppcheck --quiet --error-exitcode=1 --language=c++ --std=c++17 --enable=warning,performance,portability \
-  --inline-suppr --suppressions-list=tests/fuzz/cppcheck.supp -j "$jobs" -Iinclude include/leeway
+  --inline-suppr --suppressions-list=tests/fuzz/cppcheck.supp -j "$jobs" -Iinclude \
+  $(find include/leeway -name '*.hpp' | sort)  # headers by name: a directory scan skips .hpp
 echo "static analysis: clean"
