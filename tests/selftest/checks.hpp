@@ -13,6 +13,7 @@ void checks_wind(Runner& r);
 void checks_guidance(Runner& r);
 void checks_control(Runner& r);
 void checks_sim(Runner& r);
+void checks_tracker(Runner& r);
 
 /// Runs every layer's checks in order.
 inline void run_all(Runner& r) {
@@ -23,6 +24,7 @@ inline void run_all(Runner& r) {
   checks_guidance(r);
   checks_control(r);
   checks_sim(r);
+  checks_tracker(r);
 }
 
 }  // namespace leeway::selftest
