@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include "leeway/core/geometry.hpp"
 #include "leeway/core/velocity_triangle.hpp"
 #include "support/no_alloc.hpp"
 
@@ -28,4 +29,21 @@ TEMPLATE_TEST_CASE("fuzz_velocity_triangle: a ground speed that overflows is rej
   REQUIRE_NO_ALLOCATION({ CHECK(heading_for_course(course, big / S(4), Vector2<S>(big / S(4), S(0)), sol) == Status::ok); });
   CHECK(sol.ground_speed == big / S(2));
   CHECK(sol.heading == S(0));
+}
+
+TEMPLATE_TEST_CASE("fuzz_npfg: a leg whose length overflows is rejected, not given a non-unit tangent",
+                   "[geometry][fuzz]", float, double) {
+  using S = TestType;
+  // Found by fuzz_npfg (tests/fuzz/findings/fuzz_npfg-bearing-not-unit): waypoints near -max
+  // and +max, so b - a overflows and the "unit" tangent was inf / inf.
+  const S big = std::numeric_limits<S>::max();
+  LineProjection<S> pr;
+  pr.cross_track = S(3);
+  CHECK(project_on_line(Vector2<S>(S(0), S(0)), Vector2<S>(-big, S(0)), Vector2<S>(big, S(0)), pr) ==
+        Status::rejected_out_of_range);
+  CHECK(pr.cross_track == S(3));
+  // A long but representable leg (1e15 m each way: its squared length fits in float) is fine.
+  REQUIRE(project_on_line(Vector2<S>(S(0), S(1)), Vector2<S>(S(-1e15f), S(0)), Vector2<S>(S(1e15f), S(0)), pr) ==
+          Status::ok);
+  CHECK(pr.tangent.norm() == Approx(S(1)));
 }

@@ -294,3 +294,21 @@ TEMPLATE_TEST_CASE("part 2 Params checks and no allocation up to N = 100", "[sps
   CHECK(r.iterations > 50);
   CHECK(r.x.squaredNorm() < S(100));
 }
+
+TEMPLATE_TEST_CASE("fuzz_spsa: a perturbation size that could overflow the query point is invalid", "[spsa][fuzz]",
+                   float, double) {
+  using S = TestType;
+  // Found by fuzz_spsa (tests/fuzz/findings/fuzz_spsa-ask-not-finite): constant gains with c
+  // near the largest float made theta + c Delta overflow while tell() kept returning ok.
+  typename leeway::Spsa<S, 2>::Params p;
+  p.gains.mode = leeway::GainMode::constant;
+  p.gains.c = std::numeric_limits<S>::max() / S(2);
+  CHECK_FALSE(p.valid());
+  leeway::Spsa<S, 2> opt(p);
+  CHECK(opt.reset(leeway::Vector<S, 2>::Zero()) == leeway::Status::invalid_params);
+  p.gains.c = S(1);
+  p.scale = leeway::Vector<S, 2>::Constant(std::numeric_limits<S>::max());
+  CHECK_FALSE(p.valid());
+  p.scale = leeway::Vector<S, 2>::Constant(S(1e6f));
+  CHECK(p.valid());
+}

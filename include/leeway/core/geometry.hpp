@@ -21,14 +21,16 @@ struct LineProjection {
 };
 
 /// Projects p on the directed line through a and b. Returns degenerate_geometry when a and b
-/// coincide (closer than 1e-3 m) and rejected_non_finite for a non-finite input; `out` is
-/// written only on ok.
+/// coincide (closer than 1e-3 m), rejected_non_finite for a non-finite input and
+/// rejected_out_of_range when their distance overflows; `out` is written only on ok.
 template <class Scalar>
 [[nodiscard]] inline Status project_on_line(const Vector2<Scalar>& p, const Vector2<Scalar>& a,
                                             const Vector2<Scalar>& b, LineProjection<Scalar>& out) noexcept {
   if (!all_finite(p, a, b)) return Status::rejected_non_finite;
   const Vector2<Scalar> ab = b - a;
   const Scalar len = ab.norm();
+  // Waypoints so far apart that b - a or its norm overflows: no usable tangent.
+  if (!is_finite(len)) return Status::rejected_out_of_range;
   if (!(len > Scalar(1e-3f))) return Status::degenerate_geometry;
   const Vector2<Scalar> t = ab / len;
   const Vector2<Scalar> ap = p - a;

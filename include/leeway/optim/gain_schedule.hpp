@@ -49,8 +49,10 @@ class GainSchedule {
     Scalar gamma = Scalar(0.101);
 
     /// a, c > 0; alpha, gamma in [0, 2]; A finite (any negative value means automatic).
+    /// c at most 1e6: with a perturbation scale of at most 1e6 (Spsa::Params) no query point
+    /// theta +- c_k s Delta can overflow, whatever the finite iterate (found by fuzz_spsa).
     bool valid() const noexcept {
-      return all_finite(a, c, stability, alpha, gamma) && a > Scalar(0) && c > Scalar(0) &&
+      return all_finite(a, c, stability, alpha, gamma) && a > Scalar(0) && c > Scalar(0) && c <= Scalar(1e6f) &&
              alpha >= Scalar(0) && alpha <= Scalar(2) && gamma >= Scalar(0) && gamma <= Scalar(2);
     }
   };

@@ -210,7 +210,7 @@ class Spsa {
       if (tail < 0 || stall_window < 0 || stall_window == 1) return false;
       if (!is_finite(stall_tolerance) || stall_tolerance < Scalar(0)) return false;
       if (averages < 1 || hold_steps < 1 || (averages > 1 && hold_steps > 1) || max_rejections < 1) return false;
-      if (!is_finite(scale) || !(scale.array() > Scalar(0)).all()) return false;
+      if (!is_finite(scale) || !(scale.array() > Scalar(0)).all() || !(scale.array() <= Scalar(1e6f)).all()) return false;
       // NaN bounds fail the comparison; -inf <= +inf passes.
       if (!(lower.array() <= upper.array()).all()) return false;
       if ((lower.array() == std::numeric_limits<Scalar>::infinity()).any()) return false;
