@@ -95,3 +95,34 @@ TEMPLATE_TEST_CASE("autopilot step: on a line in crosswind with ideal data, each
     CHECK(std::abs(out.cross_track - pos(1)) < S(0.5));
   }
 }
+
+TEMPLATE_TEST_CASE("autopilot step: readings outside the physical range are rejected", "[autopilot][fuzz]", float,
+                   double) {
+  using S = TestType;
+  // Found by fuzz_autopilot (tests/fuzz/findings): finite but extreme readings (positions and
+  // speeds near the largest float) overflowed the published wind and position with Status::ok.
+  Autopilot<S, 8> ap;
+  REQUIRE(ap.set_mission(one_line<S>()) == Status::ok);
+  AutopilotReadings<S> in;
+  in.attitude_valid = in.gnss_valid = in.gnss_fresh = in.airspeed_valid = true;
+  in.airspeed = S(16);
+  in.gnss_velocity << S(16), S(0), S(0);
+  AutopilotOutput<S> out;
+  REQUIRE(ap.step(in, S(0.1), out) == Status::ok);
+  const AutopilotOutput<S> before = out;
+  AutopilotReadings<S> bad = in;
+  bad.gnss_position(0) = std::numeric_limits<S>::max() / S(2);
+  CHECK(ap.step(bad, S(0.1), out) == Status::rejected_out_of_range);
+  bad = in;
+  bad.gnss_velocity(1) = S(1e20f);
+  CHECK(ap.step(bad, S(0.1), out) == Status::rejected_out_of_range);
+  bad = in;
+  bad.airspeed = S(400);
+  CHECK(ap.step(bad, S(0.1), out) == Status::rejected_out_of_range);
+  bad = in;
+  bad.gnss_age = S(-1);
+  CHECK(ap.step(bad, S(0.1), out) == Status::rejected_out_of_range);
+  CHECK(out.position == before.position);
+  CHECK(ap.step(in, S(0.1), out) == Status::ok);
+  CHECK(all_finite(out.wind, out.position, out.roll));
+}

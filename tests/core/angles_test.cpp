@@ -17,8 +17,10 @@ TEMPLATE_TEST_CASE("wrap_pi maps into (-pi, pi]", "[angles]", float, double) {
   CHECK(wrap_pi(tp) == S(0));    // multiples of 2 pi wrap to exactly zero
   CHECK(wrap_pi(-tp) == S(0));
   CHECK(wrap_pi(S(2) * tp) == S(0));
-  CHECK(wrap_pi(S(3) * p) == Approx(p).epsilon(1e-6));
-  CHECK(wrap_pi(-S(3) * p) == Approx(p).epsilon(1e-6));
+  // 3 pi rounded to the scalar type can land a hair either side of the exact odd multiple, so
+  // the wrapped value is +pi or a hair above -pi: the same direction, inside (-pi, pi].
+  CHECK(std::abs(std::abs(wrap_pi(S(3) * p)) - p) < S(1e-6f));
+  CHECK(std::abs(std::abs(wrap_pi(-S(3) * p)) - p) < S(1e-6f));
   CHECK(wrap_pi(S(1.5) * p) == Approx(-S(0.5) * p).epsilon(1e-6));
   CHECK(wrap_pi(S(-1.5) * p) == Approx(S(0.5) * p).epsilon(1e-6));
   // A value just above pi wraps to just above -pi.

@@ -199,6 +199,15 @@ class Autopilot {
     if (!all_finite(in.attitude.roll, in.attitude.pitch, in.attitude.yaw, in.body_rates, in.gnss_position,
                     in.gnss_velocity, in.gnss_age, in.airspeed, in.baro_altitude, in.oracle_wind))
       return Status::rejected_non_finite;
+    // Physical range of the readings (found by fuzz_autopilot: extreme finite values overflowed
+    // the published wind and position): positions within 1000 km of the origin, speeds and
+    // airspeed below 300 m/s, the GNSS age within [0, 10] s, rates below 20 rad/s.
+    const Scalar max_pos = Scalar(1e6f), max_speed = Scalar(300);
+    if (!(in.gnss_position.cwiseAbs().maxCoeff() <= max_pos && in.gnss_velocity.cwiseAbs().maxCoeff() <= max_speed &&
+          std::abs(in.airspeed) <= max_speed && std::abs(in.baro_altitude) <= max_pos &&
+          in.oracle_wind.cwiseAbs().maxCoeff() <= max_speed && in.gnss_age >= Scalar(0) && in.gnss_age <= Scalar(10) &&
+          in.body_rates.cwiseAbs().maxCoeff() <= Scalar(20)))
+      return Status::rejected_out_of_range;
 
     const bool have_airspeed = in.airspeed_valid && in.airspeed > params_.min_airspeed;
     const Scalar measured_airspeed = have_airspeed ? in.airspeed : params_.cruise_airspeed;
