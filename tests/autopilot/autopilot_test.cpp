@@ -122,7 +122,10 @@ TEMPLATE_TEST_CASE("autopilot step: readings outside the physical range are reje
   bad = in;
   bad.gnss_age = S(-1);
   CHECK(ap.step(bad, S(0.1), out) == Status::rejected_out_of_range);
+  bad.gnss_fresh = false;  // the age of a fix that is not fused does not matter (outages)
+  bad.gnss_age = S(30);
   CHECK(out.position == before.position);
+  CHECK(ap.step(bad, S(0.1), out) == Status::ok);
   CHECK(ap.step(in, S(0.1), out) == Status::ok);
   CHECK(all_finite(out.wind, out.position, out.roll));
 }

@@ -201,11 +201,12 @@ class Autopilot {
       return Status::rejected_non_finite;
     // Physical range of the readings (found by fuzz_autopilot: extreme finite values overflowed
     // the published wind and position): positions within 1000 km of the origin, speeds and
-    // airspeed below 300 m/s, the GNSS age within [0, 10] s, rates below 20 rad/s.
+    // airspeed below 300 m/s, the age of a fresh GNSS fix within [0, 10] s, rates below 20 rad/s.
     const Scalar max_pos = Scalar(1e6f), max_speed = Scalar(300);
     if (!(in.gnss_position.cwiseAbs().maxCoeff() <= max_pos && in.gnss_velocity.cwiseAbs().maxCoeff() <= max_speed &&
           std::abs(in.airspeed) <= max_speed && std::abs(in.baro_altitude) <= max_pos &&
-          in.oracle_wind.cwiseAbs().maxCoeff() <= max_speed && in.gnss_age >= Scalar(0) && in.gnss_age <= Scalar(10) &&
+          in.oracle_wind.cwiseAbs().maxCoeff() <= max_speed &&
+          (!(in.gnss_valid && in.gnss_fresh) || (in.gnss_age >= Scalar(0) && in.gnss_age <= Scalar(10))) &&
           in.body_rates.cwiseAbs().maxCoeff() <= Scalar(20)))
       return Status::rejected_out_of_range;
 
