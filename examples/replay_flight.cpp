@@ -4,9 +4,9 @@
 //
 //   replay_flight FILE.csv --out DIR [--mapping alfa|px4] [--horizon 1 --horizon 10]
 //
-// Writes DIR/<flight>_estimates.csv (every estimator's wind at every sample) and
-// DIR/<flight>_wind.svg (our wind north and east against the autopilot's), and prints the
-// score table. Errors (missing file, column or bad value): one line on stderr, exit code 2.
+// Writes DIR/<flight>_estimates.csv (every estimator's wind at every sample; the 3-D triangle's
+// also down) and DIR/<flight>_wind.svg (our wind north and east against the autopilot's), and
+// prints the score table. Errors (missing file, column or bad value): one line on stderr, exit code 2.
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -70,6 +70,7 @@ int main(int argc, char** argv) {
     for (const auto& w : tracks) {
       header.push_back(w.key + "_n");
       header.push_back(w.key + "_e");
+      if (!w.d.empty()) header.push_back(w.key + "_d");
     }
     std::vector<std::vector<double>> rows(f.size());
     for (std::size_t i = 0; i < f.size(); ++i) {
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
       for (const auto& w : tracks) {
         rows[i].push_back(w.n[i]);
         rows[i].push_back(w.e[i]);
+        if (!w.d.empty()) rows[i].push_back(w.d[i]);
       }
     }
     const std::string base = (std::filesystem::path(out_dir) / f.name).string();
@@ -91,7 +93,7 @@ int main(int argc, char** argv) {
     fig.panels[1].y_label = "wind east [m/s]";
     std::size_t c = 0;
     for (const auto& w : tracks) {
-      if (w.key == "zero" || w.key == "triangle") continue;  // zero is flat; the raw triangle is noise
+      if (w.key == "zero" || w.key.rfind("triangle", 0) == 0) continue;  // zero is flat; raw triangles are noise
       for (int p = 0; p < 2; ++p) {
         Series s{w.label, f.t, p == 0 ? w.n : w.e, colors[c % 8], w.key == "autopilot"};
         fig.panels[static_cast<std::size_t>(p)].series.push_back(std::move(s));

@@ -44,8 +44,15 @@ std::string esc(const std::string& s) {
 void write_svg(const std::string& path, const Figure& fig) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) throw std::runtime_error(path + ": cannot write file");
-  const double left = 70, right = 180, top = 40, gap = 40, bottom = 50;
-  const double pw = fig.width - left - right;
+  // The legend column grows with the longest label (about 7 px per character at 12 px).
+  std::size_t longest = 0;
+  for (const auto& panel : fig.panels) {
+    for (const auto& s : panel.series) longest = std::max(longest, s.label.size());
+  }
+  const double left = 70, top = 40, gap = 40, bottom = 50;
+  const double right = std::max(180.0, 40.0 + 7.0 * static_cast<double>(longest));
+  const double pw = fig.width - left - 180.0;
+  const double total_width = left + pw + right;
   double ph = fig.panel_height;
   Range xr;
   std::vector<Range> yr(fig.panels.size());
@@ -68,8 +75,8 @@ void write_svg(const std::string& path, const Figure& fig) {
     yr[0].lo = cy - 0.5 * s * ph, yr[0].hi = cy + 0.5 * s * ph;
   }
   const double height = top + static_cast<double>(fig.panels.size()) * (ph + gap) + bottom;
-  std::fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='%d' height='%.0f' font-family='sans-serif' font-size='12'>\n",
-               fig.width, height);
+  std::fprintf(f, "<svg xmlns='http://www.w3.org/2000/svg' width='%.0f' height='%.0f' font-family='sans-serif' font-size='12'>\n",
+               total_width, height);
   std::fprintf(f, "<rect width='100%%' height='100%%' fill='white'/>\n");
   std::fprintf(f, "<text x='%.0f' y='22' font-size='15'>%s</text>\n", left, esc(fig.title).c_str());
   for (std::size_t p = 0; p < fig.panels.size(); ++p) {

@@ -1,7 +1,7 @@
 #include "wind_replay.hpp"
 
 #include "leeway/core/rotation.hpp"
-#include "leeway/core/velocity_triangle.hpp"
+#include "leeway/wind/wind_triangle.hpp"
 #include "leeway/wind/gnss_wind_estimator.hpp"
 #include "leeway/wind/spsa_wind_tracker.hpp"
 #include "leeway/wind/wind_ekf.hpp"
@@ -9,12 +9,31 @@
 namespace leeway::loop {
 
 WindTrack raw_triangle(const FlightLog& f) {
-  WindTrack w{"triangle", "raw 2-D triangle", {}, {}, {}};
+  WindTrack w{"triangle", "raw 3-D triangle", {}, {}, {}, {}};
+  Vector3<double> last = Vector3<double>::Zero();
   for (std::size_t i = 0; i < f.size(); ++i) {
-    const Vector2<double> v = wind_from_triangle(Vector2<double>(f.gps_vn[i], f.gps_ve[i]), f.yaw[i],
-                                                 f.tas[i] * std::cos(f.pitch[i]));
-    w.n.push_back(v(0));
-    w.e.push_back(v(1));
+    AirData<double> air;
+    air.true_airspeed = f.tas[i];
+    Vector3<double> v;
+    if (wind_from_air_data(Vector3<double>(f.gps_vn[i], f.gps_ve[i], f.vd[i]), Euler<double>{f.roll[i], f.pitch[i], f.yaw[i]},
+                           Vector3<double>(f.p[i], f.q[i], f.r[i]), Vector3<double>(Vector3<double>::Zero()), air, v) == Status::ok) {
+      last = v;
+    }
+    w.n.push_back(last(0));
+    w.e.push_back(last(1));
+    w.d.push_back(last(2));
+  }
+  return w;
+}
+
+WindTrack pitot_triangle(const FlightLog& f) {
+  WindTrack w{"triangle_2d", "raw 2-D triangle (level)", {}, {}, {}, {}};
+  Vector2<double> last = Vector2<double>::Zero();
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    Vector2<double> v;
+    if (wind_from_airspeed(Vector2<double>(f.gps_vn[i], f.gps_ve[i]), f.yaw[i], f.tas[i], v) == Status::ok) last = v;
+    w.n.push_back(last(0));
+    w.e.push_back(last(1));
   }
   return w;
 }
@@ -22,7 +41,7 @@ WindTrack raw_triangle(const FlightLog& f) {
 WindTrack low_pass(const FlightLog& f, double tau_s) {
   const WindTrack raw = raw_triangle(f);
   const int tau = static_cast<int>(std::lround(tau_s));
-  WindTrack w{"lowpass" + std::to_string(tau), "low-pass of the triangle, tau " + std::to_string(tau) + " s", {}, {}, {}};
+  WindTrack w{"lowpass" + std::to_string(tau), "low-pass of the triangle, tau " + std::to_string(tau) + " s", {}, {}, {}, {}};
   const double k = f.dt / (tau_s + f.dt);
   double n = raw.n.empty() ? 0.0 : raw.n[0], e = raw.e.empty() ? 0.0 : raw.e[0];
   for (std::size_t i = 0; i < f.size(); ++i) {
@@ -34,15 +53,15 @@ WindTrack low_pass(const FlightLog& f, double tau_s) {
   return w;
 }
 
-WindTrack autopilot_wind(const FlightLog& f) { return {"autopilot", "the autopilot's own estimate", f.ap_wind_n, f.ap_wind_e, {}}; }
+WindTrack autopilot_wind(const FlightLog& f) { return {"autopilot", "the autopilot's own estimate", f.ap_wind_n, f.ap_wind_e, {}, {}}; }
 
 WindTrack zero_wind(const FlightLog& f) {
-  return {"zero", "zero wind", std::vector<double>(f.size(), 0.0), std::vector<double>(f.size(), 0.0), {}};
+  return {"zero", "zero wind", std::vector<double>(f.size(), 0.0), std::vector<double>(f.size(), 0.0), {}, {}};
 }
 
 WindTrack wind_ekf(const FlightLog& f) {
   // PX4's cycle: predict, fuse the true airspeed and a synthetic zero sideslip, each sample.
-  WindTrack w{"wind_ekf", "leeway WindEkf (PX4 defaults)", {}, {}, {}};
+  WindTrack w{"wind_ekf", "leeway WindEkf (PX4 defaults)", {}, {}, {}, {}};
   WindEkf<double> ekf;
   for (std::size_t i = 0; i < f.size(); ++i) {
     if (ekf.initialized()) (void)ekf.predict(f.dt);
@@ -60,7 +79,7 @@ WindTrack wind_ekf(const FlightLog& f) {
 }
 
 WindTrack gnss_only(const FlightLog& f) {
-  WindTrack w{"gnss_only", "leeway GNSS-only (turns)", {}, {}, {}};
+  WindTrack w{"gnss_only", "leeway GNSS-only (turns)", {}, {}, {}, {}};
   GnssWindEstimator<double> est;
   Vector2<double> last = Vector2<double>::Zero();
   double va = 0;
@@ -78,7 +97,7 @@ WindTrack gnss_only(const FlightLog& f) {
 }
 
 WindTrack spsa_tracker(const FlightLog& f) {
-  WindTrack w{"tracker", "leeway SPSA tracker (engineered)", {}, {}, {}};
+  WindTrack w{"tracker", "leeway SPSA tracker (engineered)", {}, {}, {}, {}};
   SpsaWindTracker<double> t;
   for (std::size_t i = 0; i < f.size(); ++i) {
     TrackerReadings<double> in;
@@ -103,6 +122,7 @@ std::vector<WindTrack> all_estimators(const FlightLog& f) {
   out.push_back(zero_wind(f));
   if (f.has_airspeed) {
     out.push_back(raw_triangle(f));
+    out.push_back(pitot_triangle(f));
     out.push_back(low_pass(f, 10.0));
     out.push_back(low_pass(f, 30.0));
     out.push_back(wind_ekf(f));

@@ -19,6 +19,8 @@ struct WindTrack {
   std::string key;    ///< short name used in files ("wind_ekf")
   std::string label;  ///< human-readable name
   std::vector<double> n, e;
+  /// Vertical wind (down) for estimators that give one (else empty).
+  std::vector<double> d;
   /// Airspeed the estimator implies, for flights without an airspeed sensor (else empty).
   std::vector<double> airspeed;
 };
@@ -29,8 +31,13 @@ struct Score {
   std::size_t pairs = 0;
 };
 
-/// The raw 2-D triangle at each sample: GNSS velocity - TAS cos(pitch) along yaw.
+/// The raw 3-D triangle (wind_from_air_data) at each sample, with the logged attitude and body
+/// rates, angle of attack and sideslip 0 (no vanes in these logs) and no lever arm (unknown):
+/// horizontally this is the reference GNSS velocity - TAS cos(pitch) along yaw; it also gives
+/// the vertical wind v_d + TAS sin(pitch). A row whose triangle is rejected keeps the last value.
 WindTrack raw_triangle(const FlightLog& f);
+/// The Pitot-only 2-D triangle (wind_from_airspeed: TAS along yaw, level, zero sideslip).
+WindTrack pitot_triangle(const FlightLog& f);
 /// First-order low-pass of the raw triangle, k = dt / (tau + dt), seeded with the first raw sample.
 WindTrack low_pass(const FlightLog& f, double tau_s);
 /// The autopilot's own logged estimate.

@@ -186,3 +186,21 @@ TEST_CASE("replay_flight: outputs in DIR, exit code 2 on bad input", "[replay]")
   CHECK(run(tool + " " + alfa(kFiles[3])) == 2);  // --out is required
   CHECK(run(tool + " " + alfa("README.md") + " --out " + d) == 2);
 }
+
+TEST_CASE("the replay's 3-D triangle is the reference triangle horizontally and gives the vertical wind", "[replay]") {
+  // With angle of attack and sideslip 0 and no lever arm, T_el (V, 0, 0) = V (cos th cos psi,
+  // cos th sin psi, -sin th): the horizontal air velocity (TAS cos(pitch) along yaw) and
+  // a vertical wind v_d + V sin(pitch), whatever the roll.
+  const FlightLog f = load_alfa(alfa(kFiles[0]));
+  const WindTrack w = raw_triangle(f);
+  REQUIRE(w.d.size() == f.size());
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double va = f.tas[i] * std::cos(f.pitch[i]);
+    REQUIRE(w.n[i] == Approx(f.gps_vn[i] - va * std::cos(f.yaw[i])).margin(1e-9));
+    REQUIRE(w.e[i] == Approx(f.gps_ve[i] - va * std::sin(f.yaw[i])).margin(1e-9));
+    REQUIRE(w.d[i] == Approx(f.vd[i] + f.tas[i] * std::sin(f.pitch[i])).margin(1e-9));
+  }
+  // The level Pitot-only triangle differs by TAS (1 - cos(pitch)) along yaw: never better here.
+  const WindTrack level = pitot_triangle(f);
+  CHECK(prediction_score(f, level, 10.0).rms >= prediction_score(f, w, 10.0).rms);
+}
