@@ -2,8 +2,8 @@
 // Bytes -> parameters (gain mode and values, gradient form, averaging, blocking, box, step
 // clipping; invalid ones must be refused), then a sequence of resets and measured losses
 // (finite, extreme, non-finite). After every call: iterate and query point finite, the point
-// inside the box; a rejected measurement leaves the iterate bit for bit; the 2SPSA Hessian
-// estimate finite and symmetric.
+// inside the box; a rejected measurement leaves the iterate and the 2SPSA Hessian estimate bit
+// for bit; the Hessian estimate finite and symmetric.
 #include "fuzz_input.hpp"
 #include "leeway/optim/spsa.hpp"
 
@@ -72,10 +72,14 @@ void run(leeway::fuzz::Input& in) {
       continue;
     }
     const typename Opt::VectorN before = opt.x();
+    const typename Opt::MatrixH h_before = opt.hessian();
     // A loss near a quadratic of the query point most of the time, else any value.
     const S y = in.boolean() ? opt.ask().squaredNorm() + in.scalar<S>(S(0.1)) : in.scalar<S>(S(100));
     const Status st = opt.tell(y);
-    if (st != Status::ok) LEEWAY_FUZZ_CHECK(fuzz::same_bits(opt.x(), before));
+    if (st != Status::ok) {
+      LEEWAY_FUZZ_CHECK(fuzz::same_bits(opt.x(), before));
+      LEEWAY_FUZZ_CHECK(fuzz::same_bits(opt.hessian(), h_before));
+    }
     if (!opt.stepped()) LEEWAY_FUZZ_CHECK(fuzz::same_bits(opt.x(), before));
     check(opt, p);
   }

@@ -3,6 +3,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
@@ -311,4 +312,76 @@ TEMPLATE_TEST_CASE("fuzz_spsa: a perturbation size that could overflow the query
   CHECK_FALSE(p.valid());
   p.scale = leeway::Vector<S, 2>::Constant(S(1e6f));
   CHECK(p.valid());
+}
+
+TEMPLATE_TEST_CASE("fuzz_spsa: a 2SPSA Hessian estimate that overflows rejects the iteration", "[spsa2][fuzz]", float,
+                   double) {
+  using S = TestType;
+  // Found by fuzz_spsa (tests/fuzz/findings/fuzz_spsa-hessian-not-finite): finite but extreme
+  // losses made the running Hessian estimate Hbar infinite while tell() returned ok. The
+  // setting of "2SPSA: one Newton iteration by hand" above (f = x'Ax, Delta = (1, -1),
+  // Delta~ = (1, 1), c = 0.5, constant gains, Newton gain 1): a first good iteration takes
+  // theta from (1, 1) to (3, 0.6) with Hbar = [[-2, 0], [0, 2]].
+  const std::array<Vector<S, 2>, 2> seq{Vector<S, 2>(S(1), S(-1)), Vector<S, 2>(S(1), S(1))};
+  using Opt = Spsa2<S, 2, GainSchedule<S>, FixedPerturbation<S, 2>>;
+  typename Opt::Params p;
+  p.perturbation.values = seq.data();
+  p.perturbation.count = 2;
+  p.gains.mode = GainMode::constant;
+  p.gains.a = S(0.1);
+  p.gains.c = S(0.5);
+  p.hessian.delay = 0;
+  Eigen::Matrix<S, 2, 2> a;
+  a << S(1), S(0.5), S(0.5), S(2);
+  const auto f = [&](const Vector<S, 2>& x) { return S(x.dot(a * x)); };
+  Opt opt(p);
+  REQUIRE(opt.reset(Vector<S, 2>(S(1), S(1))) == Status::ok);
+  for (int i = 0; i < 4; ++i) REQUIRE(opt.tell(f(opt.ask())) == Status::ok);
+  REQUIRE(opt.stepped());
+  const Vector<S, 2> x1 = opt.x();
+  const Eigen::Matrix<S, 2, 2> h1 = opt.hessian();
+  const Vector<S, 2> step1 = opt.last_step();
+  REQUIRE(x1(0) == Approx(3.0).epsilon(1e-5));
+  REQUIRE(h1(1, 1) == Approx(2.0));
+  // Bad iteration: y+ = y- = 0 (a zero, finite gradient) and y(+,~) = L, y(-,~) = -L with
+  // L = 0.75 max: every loss is finite, dy = (L - 0) - (-L - 0) = 1.5 max overflows.
+  const S big = S(0.75) * std::numeric_limits<S>::max();
+  Status st[4]{};
+  REQUIRE_NO_ALLOCATION({
+    st[0] = opt.tell(S(0));
+    st[1] = opt.tell(S(0));
+    st[2] = opt.tell(big);
+    st[3] = opt.tell(-big);
+  });
+  CHECK(st[0] == Status::ok);
+  CHECK(st[1] == Status::ok);
+  CHECK(st[2] == Status::ok);
+  CHECK(st[3] == Status::rejected_non_finite);
+  CHECK_FALSE(opt.stepped());
+  CHECK(opt.rejections() == 1);
+  CHECK(opt.iteration() == 1);
+  CHECK(opt.evaluations() == 8);
+  // The learned state bit for bit (x, Hbar, last step) and a fresh iteration at theta + c Delta.
+  CHECK(std::memcmp(opt.x().data(), x1.data(), sizeof(S) * 2) == 0);
+  CHECK(std::memcmp(opt.hessian().data(), h1.data(), sizeof(S) * 4) == 0);
+  CHECK(std::memcmp(opt.last_step().data(), step1.data(), sizeof(S) * 2) == 0);
+  CHECK(opt.phase() == 0);
+  CHECK(opt.ask()(0) == Approx(3.5).epsilon(1e-5));
+  CHECK(opt.ask()(1) == Approx(0.1).epsilon(1e-5));
+  // The next good iteration works: at theta1 = (3, 0.6), grad f = 2A theta1 = (6.6, 5.4), so
+  // g = (Delta'grad) Delta = 1.2 (1, -1); the estimate is again [[-2, 0], [0, 2]] (exact for a
+  // quadratic), so Hbar keeps it; mu = 3 as before: (Hbar + 3 I) d = g gives d = (1.2, -0.24)
+  // and theta2 = theta1 - d = (1.8, 0.84).
+  REQUIRE_NO_ALLOCATION({
+    for (int i = 0; i < 4; ++i) st[i] = opt.tell(f(opt.ask()));
+  });
+  for (const Status s : st) CHECK(s == Status::ok);
+  CHECK(opt.stepped());
+  CHECK(opt.rejections() == 0);
+  CHECK(opt.iteration() == 2);
+  CHECK(opt.hessian()(0, 0) == Approx(-2.0));
+  CHECK(opt.hessian()(1, 1) == Approx(2.0));
+  CHECK(opt.hessian()(0, 1) == Approx(0.0).margin(1e-4));
+  CHECK(opt.x()(0) == Approx(1.8).epsilon(1e-4));
+  CHECK(opt.x()(1) == Approx(0.84).epsilon(1e-4));
 }

@@ -301,9 +301,10 @@ class Spsa {
   const VectorN& ask() const noexcept { return point_; }
 
   /// The measured loss at ask()'s point. After the last measurement of an iteration the step
-  /// is made (stepped() turns true). A non-finite y, or a step that would leave the finite
-  /// numbers, rejects the iteration: the iterate stays as it was, the measurements of this
-  /// iteration are dropped, a new Delta is drawn, and rejected_non_finite is returned
+  /// is made (stepped() turns true). A non-finite y, or a step (or, 2SPSA, a running Hessian
+  /// estimate) that would leave the finite numbers, rejects the iteration: the iterate (and
+  /// Hbar) stay as they were, the measurements of this iteration are dropped, a new Delta is
+  /// drawn, and rejected_non_finite is returned
   /// (too_many_rejections once max_rejections iterations in a row were rejected).
   /// not_initialized before reset().
   [[nodiscard]] Status tell(Scalar y) noexcept {
@@ -680,6 +681,12 @@ class Spsa {
       // Running mean Hbar_k = k/(k+1) Hbar_{k-1} + 1/(k+1) H^_k over the estimates so far.
       const Scalar w = Scalar(1) / static_cast<Scalar>(hcount_ + 1);
       hnext_ = (Scalar(1) - w) * hbar_ + w * hsum_;
+      // Extreme finite losses (or a tiny c or scale) can take the estimate out of the finite
+      // numbers: the iteration is rejected like a non-finite step, Hbar stays as it was.
+      if (!is_finite(hnext_)) {
+        hnext_ = hbar_;
+        return reject_();
+      }
       if (k_ >= delay_ && newton_solve_(hnext_, grad_, step)) {
         step *= -newton_.at(k_).a;
         newton = true;
