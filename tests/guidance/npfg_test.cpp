@@ -152,6 +152,39 @@ TEMPLATE_TEST_CASE("NPFG known answers: bound, look-ahead, triangle, heading loo
   CHECK(npfg.set_params(p) == Status::invalid_params);
 }
 
+TEMPLATE_TEST_CASE("NPFG airspeed parameters are bounded to flyable values (fuzz_npfg finding)", "[guidance][npfg]",
+                   float, double) {
+  // fuzz_npfg found a nominal airspeed of 2.2e-308 m/s (accepted while > 0): its square
+  // underflows, the still-air bearing counts as infeasible, and the heading stage returned ok
+  // with a zero air direction. Valid airspeeds are now 1 to 300 m/s.
+  using S = TestType;
+  using V = Vector2<S>;
+  leeway::Npfg<S> npfg;
+  typename leeway::Npfg<S>::Params p;
+  p.airspeed_nominal = std::numeric_limits<S>::denorm_min();
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+  p.airspeed_nominal = S(0.999f);
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+  p.airspeed_nominal = S(15);
+  p.airspeed_max = S(301);
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+  p.airspeed_max = S(20);
+  p.min_ground_speed = S(301);
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+  CHECK(npfg.params().airspeed_nominal == S(15));  // the defaults stayed
+  // The smallest valid nominal airspeed, in still air: a unit air direction along the bearing.
+  p.min_ground_speed = S(0);
+  p.airspeed_nominal = S(1);
+  p.airspeed_max = S(1);
+  REQUIRE(npfg.set_params(p) == Status::ok);
+  leeway::NpfgHeading<S> h;
+  REQUIRE_NO_ALLOCATION({ REQUIRE(npfg.course_to_heading(S(0.5f), V(S(0), S(0)), h) == Status::ok); });
+  CHECK(h.feasible);
+  CHECK(h.air_direction(0) == Approx(std::cos(0.5)).margin(1e-6));
+  CHECK(h.air_direction(1) == Approx(std::sin(0.5)).margin(1e-6));
+  CHECK(h.airspeed_reference == S(1));
+}
+
 TEMPLATE_TEST_CASE("NPFG converges to a line and an orbit from 150 m off", "[guidance][npfg]", float, double) {
   using S = TestType;
   NpfgRun line, orbit, orbit_wind;

@@ -64,18 +64,20 @@ class Npfg {
     bool period_lower_bound{true};            ///< NPFG_LB_PERIOD
     bool period_upper_bound{true};            ///< NPFG_UB_PERIOD (only with the lower bound)
     Scalar period_safety_factor{Scalar(1.5)}; ///< NPFG_PERIOD_SF, >= 1
-    Scalar airspeed_nominal{15};              ///< nominal airspeed [m/s] (PX4 NPFG default 15)
-    Scalar airspeed_max{20};                  ///< FW_AIRSPD_MAX [m/s], >= nominal
-    Scalar min_ground_speed{5};               ///< FW_GND_SPD_MIN [m/s], >= 0
+    Scalar airspeed_nominal{15};              ///< nominal airspeed [m/s] (PX4 NPFG default 15), >= 1
+    Scalar airspeed_max{20};                  ///< FW_AIRSPD_MAX [m/s], in [nominal, 300]
+    Scalar min_ground_speed{5};               ///< FW_GND_SPD_MIN [m/s], in [0, 300]
     Scalar airspeed_buffer{Scalar(1.5)};      ///< feasibility transition width [m/s] (PX4 AIRSPEED_BUFFER), > 0
-    /// True for finite values in range.
+    /// True for finite values in range. The airspeeds are bounded to what an aircraft flies
+    /// (1 to 300 m/s): a nominal airspeed near the smallest float would make its square
+    /// underflow and the heading stage's direction degenerate (found by fuzz_npfg).
     bool valid() const noexcept {
       return all_finite(period, damping, roll_time_constant, roll_limit, period_safety_factor, airspeed_nominal,
                         airspeed_max, min_ground_speed, airspeed_buffer) &&
              period > Scalar(0) && damping > Scalar(0) && damping <= Scalar(1) && roll_time_constant >= Scalar(0) &&
              roll_limit > Scalar(0) && roll_limit <= deg_to_rad(Scalar(80)) && period_safety_factor >= Scalar(1) &&
-             airspeed_nominal > Scalar(0) && airspeed_max >= airspeed_nominal && min_ground_speed >= Scalar(0) &&
-             airspeed_buffer > Scalar(0);
+             airspeed_nominal >= Scalar(1) && airspeed_max >= airspeed_nominal && airspeed_max <= Scalar(300) &&
+             min_ground_speed >= Scalar(0) && min_ground_speed <= Scalar(300) && airspeed_buffer > Scalar(0);
     }
   };
 
