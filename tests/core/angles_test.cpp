@@ -1,10 +1,12 @@
 // Angle wrapping at its boundaries and beyond, for float and double.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include <catch2/catch.hpp>
 
 #include "leeway/core/angles.hpp"
+#include "support/no_alloc.hpp"
 
 using namespace leeway;
 
@@ -79,4 +81,30 @@ TEMPLATE_TEST_CASE("degree and radian conversion", "[angles]", float, double) {
   CHECK(rad_to_deg(pi<S>) == Approx(S(180)));
   CHECK(deg_to_rad(S(-90)) == -half_pi<S>);
   CHECK(rad_to_deg(deg_to_rad(S(37.5))) == Approx(S(37.5)));
+}
+
+TEST_CASE("fast_atan follows atan within 2.5e-7 rad in float and exactly in double", "[core][angles]") {
+  // float: the Abramowitz and Stegun 4.4.49 polynomial (error below 4e-8 rad in exact
+  // arithmetic) plus float rounding of about 8 operations near pi/4 (ulp 6e-8): 2.5e-7 bounds
+  // both with margin; measured on this machine: see the CAPTURE.
+  double worst = 0;
+  REQUIRE_NO_ALLOCATION({
+    for (int i = -200000; i <= 200000; ++i) {
+      const double x = std::sinh(i * 1e-4);  // dense near 0, reaching +-1e8
+      const float f = leeway::fast_atan(static_cast<float>(x));
+      worst = std::max(worst, std::abs(static_cast<double>(f) - std::atan(static_cast<double>(static_cast<float>(x)))));
+    }
+  });
+  CAPTURE(worst);
+  CHECK(worst < 2.5e-7);
+  CHECK(leeway::fast_atan(1.0f) == Approx(0.7853981633974483).margin(2.5e-7));
+  CHECK(leeway::fast_atan(std::numeric_limits<float>::infinity()) == Approx(1.5707963267948966).margin(1e-7));
+  CHECK(leeway::fast_atan(-std::numeric_limits<float>::infinity()) == Approx(-1.5707963267948966).margin(1e-7));
+  CHECK(std::isnan(leeway::fast_atan(std::numeric_limits<float>::quiet_NaN())));
+  CHECK(std::signbit(leeway::fast_atan(-0.0f)));
+  CHECK(leeway::fast_atan(0.0f) == 0.0f);
+  // Odd: f(-x) = -f(x) bit for bit.
+  for (float x : {0.1f, 0.9f, 1.0f, 1.5f, 30.0f}) CHECK(leeway::fast_atan(-x) == -leeway::fast_atan(x));
+  // double is std::atan.
+  for (double x : {-3.0, -0.2, 0.0, 0.7, 12.0}) CHECK(leeway::fast_atan(x) == std::atan(x));
 }

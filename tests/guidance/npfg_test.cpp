@@ -185,6 +185,53 @@ TEMPLATE_TEST_CASE("NPFG airspeed parameters are bounded to flyable values (fuzz
   CHECK(h.airspeed_reference == S(1));
 }
 
+TEMPLATE_TEST_CASE("NPFG update accepts inputs up to kInputLimit and names the cause beyond", "[guidance][npfg]",
+                   float, double) {
+  // Within the limit every output is finite (reasoned in npfg.hpp, searched by fuzz_npfg);
+  // beyond it, or for a NaN / infinity, the result stays as it was.
+  using S = TestType;
+  using V = Vector2<S>;
+  leeway::Npfg<S> npfg;
+  leeway::PathPoint<S> pp;
+  pp.tangent = V(S(1), S(0));
+  pp.cross_track = S(-9e5f);  // 900 km off: still within 1e6 with the other inputs
+  leeway::NpfgOutput<S> o;
+  REQUIRE_NO_ALLOCATION({ REQUIRE(npfg.update(pp, V(S(15), S(0)), S(0), S(15), V(S(3), S(-4)), true, o) == Status::ok); });
+  CHECK(std::isfinite(o.roll_setpoint));
+  // Far left of the track, heading along it: a 90 deg turn to the right, at the roll limit
+  // (4 pi 0.7 / 10 x 15 = 13.2 m/s^2 asks for 53 deg).
+  CHECK(o.roll_setpoint == Approx(npfg.params().roll_limit));
+  o.roll_setpoint = S(7);
+  pp.cross_track = S(1.1e6f);
+  CHECK(npfg.update(pp, V(S(15), S(0)), S(0), S(15), V(S(3), S(-4)), true, o) == Status::rejected_out_of_range);
+  pp.cross_track = S(10);
+  CHECK(npfg.update(pp, V(S(15), S(0)), S(0), S(15), V(S(7e5f), S(-8e5f)), true, o) ==
+        Status::rejected_out_of_range);  // each below 1e6, their root sum of squares above
+  CHECK(npfg.update(pp, V(S(15), S(0)), std::numeric_limits<S>::quiet_NaN(), S(15), V(S(3), S(-4)), true, o) ==
+        Status::rejected_non_finite);
+  CHECK(npfg.update(pp, V(S(15), S(0)), S(0), std::numeric_limits<S>::infinity(), V(S(3), S(-4)), true, o) ==
+        Status::rejected_non_finite);
+  CHECK(o.roll_setpoint == S(7));
+  // The parameter ranges that keep the outputs finite.
+  typename leeway::Npfg<S>::Params p;
+  p.period = S(0.005f);
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+  p.period = S(10);
+  p.damping = S(0.005f);
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+  p.damping = S(0.7f);
+  p.roll_time_constant = S(11);
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+  p.roll_time_constant = S(0.5f);
+  p.period_safety_factor = S(11);
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+  p.period_safety_factor = S(1.5f);
+  p.airspeed_buffer = S(101);
+  CHECK(npfg.set_params(p) == Status::invalid_params);
+  p.airspeed_buffer = S(1.5f);
+  CHECK(npfg.set_params(p) == Status::ok);
+}
+
 TEMPLATE_TEST_CASE("NPFG converges to a line and an orbit from 150 m off", "[guidance][npfg]", float, double) {
   using S = TestType;
   NpfgRun line, orbit, orbit_wind;

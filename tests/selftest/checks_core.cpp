@@ -12,6 +12,8 @@ void checks_core(Runner& r) {
   r.near(wrap_pi(S(3) * pi<S>), pi<S>, 1e-6f, "wrap_pi(3 pi) = pi");
   r.check(wrap_pi(-pi<S>) == pi<S>, "wrap_pi(-pi) = +pi");
   r.check(wrap_pi(two_pi<S>) == S(0), "wrap_pi(2 pi) = 0");
+  r.near(fast_atan(S(1)), pi<S> / S(4), 2.5e-7f, "fast_atan(1) = pi/4");
+  r.near(fast_atan(S(-40)), S(-1.54580153f), 2.5e-7f, "fast_atan(-40) = atan(-40)");
   r.near(wrap_two_pi(S(-0.5)), two_pi<S> - S(0.5), 1e-6f, "wrap_two_pi(-0.5)");
   r.near(angle_diff(deg_to_rad(S(10)), deg_to_rad(S(350))), deg_to_rad(S(20)), 1e-6f, "angle_diff through north");
   const S nan = std::numeric_limits<S>::quiet_NaN();

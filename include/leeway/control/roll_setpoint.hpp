@@ -51,7 +51,7 @@ class RollSetpoint {
   /// slew-limited. rejected_non_finite, rejected_bad_dt; `roll` written on ok.
   [[nodiscard]] Status from_lateral_accel(Scalar a, Scalar dt, Scalar& roll) noexcept {
     if (!is_finite(a)) return Status::rejected_non_finite;
-    return from_roll(std::atan(a / gravity<Scalar>), dt, roll);
+    return from_roll(fast_atan(a / gravity<Scalar>), dt, roll);
   }
 
   /// Limited, slew-limited roll setpoint for a roll demand [rad]. Statuses as from_lateral_accel.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "leeway/core/scalar.hpp"
 
@@ -34,6 +35,35 @@ inline Scalar wrap_two_pi(Scalar a) noexcept {
 template <class Scalar>
 inline Scalar angle_diff(Scalar a, Scalar b) noexcept {
   return wrap_pi(a - b);
+}
+
+/// Arc tangent in [-pi/2, pi/2] for the hot paths (roll from lateral acceleration). float: the
+/// odd 15th-degree polynomial of Abramowitz and Stegun 4.4.49 on [0, 1], atan(x) = pi/2 -
+/// atan(1/x) beyond (the polynomial's error is below 4e-8 rad, measured here in double; the
+/// float evaluation stays within 2.5e-7 rad of atan, tests/core/angles_test.cpp), about 25
+/// instructions where glibc's atanf takes about 60. double: std::atan. NaN gives NaN, +-inf
+/// gives +-pi/2, the sign of zero is kept.
+template <class Scalar>
+inline Scalar fast_atan(Scalar x) noexcept {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    const float a = std::abs(x);
+    const bool beyond_one = a > 1.0f;
+    const float t = beyond_one ? 1.0f / a : a;
+    const float s = t * t;
+    float p = -0.0040540580f;
+    p = p * s + 0.0218612288f;
+    p = p * s - 0.0559098861f;
+    p = p * s + 0.0964200441f;
+    p = p * s - 0.1390853351f;
+    p = p * s + 0.1994653599f;
+    p = p * s - 0.3332985605f;
+    p = p * s + 0.9999993329f;
+    float r = t * p;
+    if (beyond_one) r = half_pi<float> - r;
+    return std::copysign(r, x);
+  } else {
+    return std::atan(x);
+  }
 }
 
 /// Degrees to radians.

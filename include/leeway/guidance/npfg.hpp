@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 #include "leeway/core/angles.hpp"
 #include "leeway/core/scalar.hpp"
@@ -57,36 +58,47 @@ class Npfg {
  public:
   /// Parameters (PX4 names and defaults).
   struct Params {
-    Scalar period{10};                        ///< NPFG_PERIOD [s], > 0
-    Scalar damping{Scalar(0.7)};              ///< NPFG_DAMPING, in (0, 1]
-    Scalar roll_time_constant{Scalar(0.5)};   ///< NPFG_ROLL_TC [s], >= 0 (0 disables the lower bound)
+    Scalar period{10};                        ///< NPFG_PERIOD [s], in [0.01, 1e4]
+    Scalar damping{Scalar(0.7)};              ///< NPFG_DAMPING, in [0.01, 1]
+    Scalar roll_time_constant{Scalar(0.5)};   ///< NPFG_ROLL_TC [s], in [0, 10] (0 disables the lower bound)
     Scalar roll_limit{Scalar(0.872664626f)};  ///< FW_R_LIM, 50 deg [rad], in (0, 80 deg]
     bool period_lower_bound{true};            ///< NPFG_LB_PERIOD
     bool period_upper_bound{true};            ///< NPFG_UB_PERIOD (only with the lower bound)
-    Scalar period_safety_factor{Scalar(1.5)}; ///< NPFG_PERIOD_SF, >= 1
+    Scalar period_safety_factor{Scalar(1.5)}; ///< NPFG_PERIOD_SF, in [1, 10]
     Scalar airspeed_nominal{15};              ///< nominal airspeed [m/s] (PX4 NPFG default 15), >= 1
     Scalar airspeed_max{20};                  ///< FW_AIRSPD_MAX [m/s], in [nominal, 300]
     Scalar min_ground_speed{5};               ///< FW_GND_SPD_MIN [m/s], in [0, 300]
-    Scalar airspeed_buffer{Scalar(1.5)};      ///< feasibility transition width [m/s] (PX4 AIRSPEED_BUFFER), > 0
-    /// True for finite values in range. The airspeeds are bounded to what an aircraft flies
-    /// (1 to 300 m/s): a nominal airspeed near the smallest float would make its square
-    /// underflow and the heading stage's direction degenerate (found by fuzz_npfg).
+    Scalar airspeed_buffer{Scalar(1.5)};      ///< feasibility transition width [m/s] (PX4 AIRSPEED_BUFFER), in (0, 100]
+    /// True for finite values in range. The ranges (wider than PX4's parameter ranges) are what
+    /// keeps every output of update() finite for inputs within kInputLimit (see update). The
+    /// airspeeds are bounded to what an aircraft flies (1 to 300 m/s): a nominal airspeed near the
+    /// smallest float made its square underflow and the heading stage's direction degenerate
+    /// (found by fuzz_npfg).
     bool valid() const noexcept {
       return all_finite(period, damping, roll_time_constant, roll_limit, period_safety_factor, airspeed_nominal,
                         airspeed_max, min_ground_speed, airspeed_buffer) &&
-             period > Scalar(0) && damping > Scalar(0) && damping <= Scalar(1) && roll_time_constant >= Scalar(0) &&
-             roll_limit > Scalar(0) && roll_limit <= deg_to_rad(Scalar(80)) && period_safety_factor >= Scalar(1) &&
-             airspeed_nominal >= Scalar(1) && airspeed_max >= airspeed_nominal && airspeed_max <= Scalar(300) &&
-             min_ground_speed >= Scalar(0) && min_ground_speed <= Scalar(300) && airspeed_buffer > Scalar(0);
+             period >= Scalar(0.01f) && period <= Scalar(1e4f) && damping >= Scalar(0.01f) && damping <= Scalar(1) &&
+             roll_time_constant >= Scalar(0) && roll_time_constant <= Scalar(10) && roll_limit > Scalar(0) &&
+             roll_limit <= deg_to_rad(Scalar(80)) && period_safety_factor >= Scalar(1) &&
+             period_safety_factor <= Scalar(10) && airspeed_nominal >= Scalar(1) && airspeed_max >= airspeed_nominal &&
+             airspeed_max <= Scalar(300) && min_ground_speed >= Scalar(0) && min_ground_speed <= Scalar(300) &&
+             airspeed_buffer > Scalar(0) && airspeed_buffer <= Scalar(100);
     }
   };
 
-  Npfg() = default;
+  /// The largest root sum of squares of update()'s inputs (tangent, curvature, cross-track,
+  /// ground velocity, heading, airspeed, wind) it accepts: no input is larger in magnitude.
+  /// Within it and with valid parameters every output is finite (bounds worked through in
+  /// update), so the step needs no check of its results.
+  static constexpr Scalar kInputLimit = Scalar(1e6f);
+
+  Npfg() noexcept : k_(Constants::of(params_)) {}
 
   /// Sets the parameters; invalid_params leaves the old ones.
   [[nodiscard]] Status set_params(const Params& p) noexcept {
     if (!p.valid()) return Status::invalid_params;
     params_ = p;
+    k_ = Constants::of(p);
     return Status::ok;
   }
   const Params& params() const noexcept { return params_; }
@@ -177,19 +189,29 @@ class Npfg {
   /// update_line without the geometry ones.
   [[nodiscard]] Status update(const PathPoint<Scalar>& pp, const Vector2<Scalar>& vg, Scalar heading, Scalar airspeed,
                               const Vector2<Scalar>& wind, bool wind_valid, NpfgOutput<Scalar>& result) const noexcept {
-    // One finiteness test for all eleven inputs: a NaN or an infinity makes the sum non-finite
-    // (inf - inf is NaN). Finite inputs near the largest float could overflow it; no physical
-    // input is that large, and such a call is rejected too.
-    const Scalar sum = pp.tangent(0) + pp.tangent(1) + pp.curvature + pp.cross_track + vg(0) + vg(1) + heading +
-                       airspeed + wind(0) + wind(1);
-    if (!is_finite(sum)) return Status::rejected_non_finite;
+    // One range test for all ten inputs: their root sum of squares within kInputLimit (a NaN or
+    // an infinity fails the comparison, a sum that overflows too); the finiteness test runs only
+    // for a rejected call, to name the cause. So every input is within kInputLimit in magnitude.
+    // Why the outputs then stay finite, with valid parameters (float): speeds are at most
+    // 1.5e6 m/s, so squares stay below 1e13; the adapted period is at least
+    // 4 pi damping_min / (2 |kappa| V_a) > 4e-14 s, so the loop gain stays below 3e14 and the
+    // track-error bound above 4e-16 m; the curvature feed-forward is at most
+    // V_a (1 + |w| / 1e-6) 2 V_t < 1e25 (the path-frame curvature never exceeds twice the
+    // curvature's magnitude); the infeasible-heading direction has a component of at least the
+    // airspeed (>= 1 m/s) and so a norm that cannot vanish. fuzz_npfg checks every output.
+    const Scalar sum_sq = pp.tangent.squaredNorm() + pp.curvature * pp.curvature + pp.cross_track * pp.cross_track +
+                          vg.squaredNorm() + heading * heading + airspeed * airspeed + wind.squaredNorm();
+    if (!(sum_sq <= kInputLimit * kInputLimit)) {
+      return all_finite(pp.tangent, pp.curvature, pp.cross_track, vg, heading, airspeed, wind)
+                 ? Status::rejected_out_of_range
+                 : Status::rejected_non_finite;
+    }
     if (!(airspeed > Scalar(0))) return Status::rejected_out_of_range;
     const Scalar gs2 = vg.squaredNorm();
     const bool use_wind = wind_valid && wind.squaredNorm() > Scalar(0);
-    if (!use_wind && !(gs2 > Scalar(0.01))) return Status::rejected_out_of_range;
-    // The stages write a local output, handed out only when finite: finite inputs near the
-    // float limit overflow (rejected_out_of_range, `result` unchanged).
-    NpfgOutput<Scalar> out;
+    if (!use_wind && !(gs2 > Scalar(0.01f))) return Status::rejected_out_of_range;
+    // No rejection past this point: the stages write the result directly.
+    NpfgOutput<Scalar>& out = result;
     const Vector2<Scalar> w = use_wind ? wind : Vector2<Scalar>::Zero();
     course_stage(pp, vg, w, out.course);
     Scalar a_fb;
@@ -206,12 +228,8 @@ class Npfg {
       a_fb = loop(out.course.bearing, vg / speed, speed, out.course.adapted_period);
     }
     out.lateral_accel = a_fb + out.course.lateral_accel_ff;
-    out.roll_setpoint = clamp(std::atan(out.lateral_accel / gravity<Scalar>), -params_.roll_limit, params_.roll_limit);
+    out.roll_setpoint = clamp(fast_atan(out.lateral_accel / gravity<Scalar>), -params_.roll_limit, params_.roll_limit);
     out.wind_used = use_wind;
-    if (!course_finite(out.course) || !all_finite(out.heading.air_direction, out.heading.airspeed_reference,
-                                                  out.heading.min_airspeed, out.lateral_accel, out.roll_setpoint))
-      return Status::rejected_out_of_range;
-    result = out;
     return Status::ok;
   }
 
@@ -297,7 +315,7 @@ class Npfg {
   // Heading loop on unit vectors: gain x speed x sin(error), held at +-gain x speed beyond 90 deg.
   Scalar loop(const Vector2<Scalar>& wanted, const Vector2<Scalar>& current, Scalar speed,
               Scalar period) const noexcept {
-    const Scalar gain = Scalar(4) * pi<Scalar> * params_.damping / period;
+    const Scalar gain = k_.gain_numerator / period;
     const Scalar sn = cross(current, wanted);
     const Scalar s = current.dot(wanted) >= Scalar(0) ? sn : (sn < Scalar(0) ? Scalar(-1) : Scalar(1));
     return gain * speed * s;
@@ -307,7 +325,7 @@ class Npfg {
   // whole wind counted as crosswind when it has a component against the bearing.
   Scalar feasibility(Scalar w_cross, Scalar w_dot, Scalar va, Scalar ws) const noexcept {
     const Scalar wc = w_dot < Scalar(0) ? ws : std::abs(w_cross);
-    const Scalar x = (va - wc) / params_.airspeed_buffer;
+    const Scalar x = (va - wc) * k_.inv_buffer;
     if (x >= Scalar(1)) return Scalar(1);
     if (!(x > Scalar(0))) return Scalar(0);
     const Scalar sn = std::sin(half_pi<Scalar> * x);
@@ -331,10 +349,8 @@ class Npfg {
   }
 
   Scalar period_lower_bound(Scalar turn_rate, Scalar wf, Scalar feas_track) const noexcept {
-    const Scalar straight = pi<Scalar> * params_.roll_time_constant / params_.damping;
-    if (turn_rate * wf < Scalar(1e-6f) || params_.damping < Scalar(0.5)) return straight;
-    const Scalar curved = Scalar(4) * pi<Scalar> * params_.roll_time_constant * params_.damping;
-    return curved * feas_track + (Scalar(1) - feas_track) * straight;
+    if (turn_rate * wf < Scalar(1e-6f) || params_.damping < Scalar(0.5)) return k_.lb_straight;
+    return k_.lb_curved * feas_track + (Scalar(1) - feas_track) * k_.lb_straight;
   }
 
   // The period bounds of PX4's DirectionalGuidance: lower bounds from the roll time constant
@@ -343,18 +359,17 @@ class Npfg {
   // 4 pi damping / (turn rate x wind factor x feasibility) for track keeping on curves.
   Scalar adapt_period(Scalar vg, Scalar va, Scalar ws, Scalar e, Scalar kappa, Scalar feas_track) const noexcept {
     const Scalar period = params_.period;
-    if (!params_.period_lower_bound || !(params_.roll_time_constant > Scalar(1e-6f))) return period;
+    if (!k_.lower_bound) return period;
     const Scalar sf = params_.period_safety_factor;
-    const Scalar lb_straight = pi<Scalar> * params_.roll_time_constant / params_.damping * sf;
+    const Scalar lb_straight = k_.lb_straight * sf;
     const Scalar turn_rate = std::abs(kappa * va);
     const bool curved = turn_rate > Scalar(1e-6f);
     // Quick exits without the wind factor: the curved lower bound never exceeds the larger of
     // its two end values, and the upper bound never falls below 4 pi damping / (2 turn rate)
     // (wind factor <= 2, feasibility <= 1).
-    const Scalar lb_windy = Scalar(4) * pi<Scalar> * params_.roll_time_constant * params_.damping * sf;
-    const Scalar lb_max = curved && params_.damping >= Scalar(0.5) && lb_windy > lb_straight ? lb_windy : lb_straight;
-    const Scalar ub_num = Scalar(4) * pi<Scalar> * params_.damping;
-    const bool upper_possible = curved && params_.period_upper_bound && ub_num < Scalar(2) * turn_rate * period;
+    const Scalar lb_max = curved ? k_.lb_max_curved : lb_straight;
+    const Scalar ub_num = k_.gain_numerator;
+    const bool upper_possible = curved && turn_rate > k_.ub_turn_rate;
     if (lb_max <= period && !upper_possible) return period;
     Scalar lb_curved = lb_straight;
     Scalar ub = period;
@@ -378,7 +393,32 @@ class Npfg {
     return adapted;
   }
 
+  // Parameter combinations the step uses, computed once in set_params.
+  struct Constants {
+    Scalar gain_numerator;  // 4 pi damping: loop gain = gain_numerator / period
+    Scalar inv_buffer;      // 1 / airspeed_buffer
+    Scalar lb_straight;     // pi roll_tc / damping: period lower bound, straight or damping < 0.5
+    Scalar lb_curved;       // 4 pi roll_tc damping: period lower bound, curved path in wind
+    Scalar lb_max_curved;   // the largest lower bound on a curved path, with the safety factor
+    Scalar ub_turn_rate;    // turn rate above which the upper bound can fall below the period
+    bool lower_bound;       // the lower bound is on and the roll time constant is not zero
+    static Constants of(const Params& p) noexcept {
+      const Scalar gain = Scalar(4) * pi<Scalar> * p.damping;
+      const Scalar straight = pi<Scalar> * p.roll_time_constant / p.damping;
+      const Scalar curved = Scalar(4) * pi<Scalar> * p.roll_time_constant * p.damping;
+      const Scalar lb_max = p.damping >= Scalar(0.5) && curved > straight ? curved : straight;
+      return {gain,
+              Scalar(1) / p.airspeed_buffer,
+              straight,
+              curved,
+              lb_max * p.period_safety_factor,
+              p.period_upper_bound ? gain / (Scalar(2) * p.period) : std::numeric_limits<Scalar>::infinity(),
+              p.period_lower_bound && p.roll_time_constant > Scalar(1e-6f)};
+    }
+  };
+
   Params params_{};
+  Constants k_;
 };
 
 }  // namespace leeway
