@@ -111,12 +111,40 @@ struct AutopilotOutput {
   Status guidance_status{Status::not_initialized};  ///< the guidance law's last status
 };
 
+/// What the estimators last said about their measurements, updated every step and held
+/// between the steps that bring a measurement (the fault table of docs/faults.md reads it).
+template <class Scalar>
+struct AutopilotDiagnostics {
+  /// The wind source's verdict on its last measurement: the WindEkf's airspeed fusion
+  /// (wind_ekf; its frequent 1-sigma sideslip rejections are in `sideslip`), the GNSS-only
+  /// estimator's velocity update, the tracker's step, the triangle's update; none and oracle
+  /// report ok. Not overwritten by a step without a measurement (not_observable).
+  Status wind{Status::not_initialized};
+  Status airspeed{Status::not_initialized};  ///< the WindEkf's last airspeed fusion (wind_ekf, tracker_warm)
+  Status sideslip{Status::not_initialized};  ///< the WindEkf's last synthetic-sideslip fusion
+  Status gnss{Status::not_initialized};      ///< the position filter's last GNSS fix update
+  bool airspeed_fault{false};  ///< the wind source has declared the Pitot faulty (WindEkf, tracker)
+  Scalar gnss_silence{0};      ///< since the last fresh valid GNSS fix [s] (0 before the first)
+  int gnss_gated{0};           ///< consecutive fixes rejected by the position filter's gate
+  int position_resets{0};      ///< re-centrings of the position filter on a persistent jump
+  int wind_reinits{0};         ///< WindEkf re-initializations from the triangle
+
+  /// True when an estimator reports a sensor problem now: the Pitot declared faulty, the wind
+  /// source's or the position filter's last measurement gated or faulty, or no fresh GNSS
+  /// fix for longer than gnss_timeout [s].
+  bool sensor_problem(Scalar gnss_timeout) const noexcept {
+    const auto bad = [](Status st) { return st == Status::rejected_gated || st == Status::sensor_fault; };
+    return airspeed_fault || bad(wind) || bad(gnss) || gnss_silence > gnss_timeout;
+  }
+};
+
 /// The autopilot step over a mission of up to MaxSegments lines and arcs.
 template <class Scalar, int MaxSegments = 64>
 class Autopilot {
  public:
   using Readings = AutopilotReadings<Scalar>;
   using Output = AutopilotOutput<Scalar>;
+  using Diagnostics = AutopilotDiagnostics<Scalar>;
   using Plan = SurveyPlan<Scalar, MaxSegments>;
 
   struct Params {
@@ -188,6 +216,8 @@ class Autopilot {
   /// The active segment.
   const SurveySegment<Scalar>& segment() const noexcept { return plan_.segments[segment_]; }
   const PositionFilter<Scalar>& position_filter() const noexcept { return position_; }
+  /// What the estimators said in the last accepted step (allocation-free, a plain struct).
+  const Diagnostics& diagnostics() const noexcept { return diag_; }
 
   /// One step of dt seconds. Rejects non-finite readings, a bad dt and a step before any
   /// mission, with nothing changed. Missing sensors are not errors: no GNSS dead-reckons,
@@ -215,9 +245,11 @@ class Autopilot {
 
     // 1. Wind source. A source that also estimates the air data (the engineered tracker's
     // airspeed scale, heading bias, or airspeed without a sensor) corrects them for the rest.
+    ekf_fused_ = false;
     out.wind_status = update_wind(in, in.attitude.yaw, have_airspeed,
                                   measured_airspeed * std::cos(in.attitude.pitch), dt);
     out.wind = wind_;
+    update_wind_diagnostics(out.wind_status);
     const Scalar heading = wrap_pi(in.attitude.yaw + heading_bias_);
     const Scalar airspeed = have_airspeed ? airspeed_scale_ * in.airspeed
                                           : (estimated_airspeed_ > Scalar(0) ? estimated_airspeed_ : params_.cruise_airspeed);
@@ -235,7 +267,13 @@ class Autopilot {
       const Scalar age = clamp(in.gnss_age, Scalar(0), Scalar(1));
       const Vector2<Scalar> vg = in.gnss_velocity.template head<2>();
       out.position_status = position_.update_gnss(Vector2<Scalar>(in.gnss_position.template head<2>() + age * vg), vg);
+      diag_.gnss = out.position_status;
+      if (out.position_status == Status::sensor_fault) ++diag_.position_resets;
+      diag_.gnss_silence = Scalar(0);
+    } else if (position_.initialized()) {
+      diag_.gnss_silence += dt;
     }
+    diag_.gnss_gated = position_.rejected_fixes();
     if (!position_.initialized()) {
       out.position_status = Status::not_initialized;
       return Status::not_initialized;  // nothing to guide on before the first fix
@@ -351,6 +389,7 @@ class Autopilot {
         TrackerOutput<Scalar> to;
         const Status st = tracker_.step(tr, dt, to);
         if (st == Status::rejected_non_finite || st == Status::rejected_bad_dt) return st;
+        tracker_pitot_fault_ = to.pitot_fault;
         wind_ = to.wind;
         guidance_wind_ = to.control;
         if (params_.wind_source != WindSource::tracker_paper) {
@@ -379,9 +418,29 @@ class Autopilot {
     if (!in.airspeed_valid) return Status::not_observable;
     const Quaternion<Scalar> q = quat_from_euler(in.attitude);
     const Status a = wind_ekf_.fuse_airspeed(in.gnss_velocity, q, in.airspeed);
+    ekf_fused_ = true;
+    diag_.airspeed = a;
     if (!wind_ekf_.initialized()) return a;
     const Status b = wind_ekf_.fuse_sideslip(in.gnss_velocity, q);
+    diag_.sideslip = b;
     return a != Status::ok ? a : b;
+  }
+
+  // The diagnostics of the wind source after its update (status: what it returned).
+  void update_wind_diagnostics(Status status) noexcept {
+    const WindSource src = params_.wind_source;
+    if (src == WindSource::wind_ekf) {
+      if (ekf_fused_) diag_.wind = diag_.airspeed;
+    } else if (status != Status::not_observable) {
+      diag_.wind = status;
+    }
+    if (src == WindSource::wind_ekf || src == WindSource::tracker_warm) {
+      diag_.wind_reinits = wind_ekf_.reinit_count();
+      diag_.airspeed_fault = wind_ekf_.airspeed_fault();
+    }
+    if (src == WindSource::tracker_paper || src == WindSource::tracker_engineered || src == WindSource::tracker_warm) {
+      diag_.airspeed_fault = diag_.airspeed_fault || tracker_pitot_fault_;
+    }
   }
 
   // Switches to the next segment once the active one has been flown past its end.
@@ -466,6 +525,9 @@ class Autopilot {
   Scalar estimated_airspeed_{0};    ///< airspeed without a sensor, from the wind source (0: none)
   Scalar last_course_command_{0};
   bool triangle_started_{false};
+  bool ekf_fused_{false};            ///< the WindEkf fused an airspeed in this step
+  bool tracker_pitot_fault_{false};  ///< the tracker's last Pitot verdict
+  Diagnostics diag_{};
   Scalar roll_command_{0};
   Scalar climb_command_{0};
   Scalar airspeed_command_{16};

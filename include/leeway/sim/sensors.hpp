@@ -129,20 +129,30 @@ class Sensors {
     Scalar noise = Scalar(0.3f);   ///< [m]; chosen
     Scalar bias = Scalar(1);       ///< [m]; chosen
   };
-  /// Faults, each switched on at a time [s].
+  /// Faults, each switched on at a time [s]. The Pitot, jump and heading faults persist unless
+  /// their end time is after their start (then the sensor is healthy again from the end on).
   struct Faults {
     PitotFault pitot = PitotFault::none;
     Scalar pitot_start = Scalar(0);
     Scalar pitot_decay_time = Scalar(5);  ///< drift_to_zero time constant [s]
+    Scalar pitot_end = Scalar(0);         ///< the blockage clears at this time if > pitot_start [s]
     bool gnss_outage = false;
     Scalar gnss_outage_start = Scalar(0);
     Scalar gnss_outage_end = Scalar(0);   ///< fixes resume after this time
     bool gnss_jump = false;
     Scalar gnss_jump_start = Scalar(0);
     Vector3<Scalar> gnss_jump_offset{Vector3<Scalar>::Zero()};  ///< added to every fix from then on [m]
+    Scalar gnss_jump_end = Scalar(0);      ///< the offset disappears at this time if > gnss_jump_start [s]
     bool heading_step = false;
     Scalar heading_step_start = Scalar(0);
     Scalar heading_step_size = Scalar(0);  ///< added to the yaw bias from then on [rad]
+    Scalar heading_step_end = Scalar(0);   ///< the step disappears at this time if > heading_step_start [s]
+
+    /// True while a fault that starts at `start` and ends at `end` (persisting unless
+    /// end > start) is active at time t [us].
+    static bool active(TimeUs t, Scalar start, Scalar end) noexcept {
+      return t >= to_us(start) && (!(end > start) || t < to_us(end));
+    }
   };
   struct Params {
     GnssParams gnss{};
@@ -178,6 +188,7 @@ class Sensors {
       if (!all_finite(f.pitot_start, f.pitot_decay_time, f.gnss_outage_start, f.gnss_outage_end, f.gnss_jump_start,
                       f.gnss_jump_offset, f.heading_step_start, f.heading_step_size))
         return false;
+      if (!all_finite(f.pitot_end, f.gnss_jump_end, f.heading_step_end)) return false;
       const auto rate_ok = [](Scalar hz) { return hz >= Scalar(0.1f) && hz <= Scalar(1000); };
       if (!(rate_ok(g.rate_hz) && rate_ok(pitot.rate_hz) && rate_ok(attitude.rate_hz) && rate_ok(baro.rate_hz)))
         return false;
@@ -251,7 +262,7 @@ class Sensors {
       fix.position = truth.position + bias_ +
                      Vector3<Scalar>(draw(gnss_gen_, g.position_noise_h), draw(gnss_gen_, g.position_noise_h),
                                      draw(gnss_gen_, g.position_noise_v));
-      if (f.gnss_jump && t >= to_us(f.gnss_jump_start)) fix.position += f.gnss_jump_offset;
+      if (f.gnss_jump && Faults::active(t, f.gnss_jump_start, f.gnss_jump_end)) fix.position += f.gnss_jump_offset;
       fix.velocity = truth.ground_velocity +
                      Vector3<Scalar>(draw(gnss_gen_, g.velocity_noise_h), draw(gnss_gen_, g.velocity_noise_h),
                                      draw(gnss_gen_, g.velocity_noise_v));
@@ -273,7 +284,7 @@ class Sensors {
     if (due(t, next_pitot_, period_pitot_)) {
       const PitotParams& pp = params_.pitot;
       Scalar base = (Scalar(1) + pp.scale_error) * truth.airspeed;
-      if (f.pitot != PitotFault::none && t >= to_us(f.pitot_start)) {
+      if (f.pitot != PitotFault::none && Faults::active(t, f.pitot_start, f.pitot_end)) {
         if (!pitot_captured_) {
           pitot_frozen_ = base;
           pitot_captured_ = true;
@@ -291,7 +302,7 @@ class Sensors {
     if (due(t, next_attitude_, period_attitude_)) {
       const AttitudeParams& a = params_.attitude;
       Scalar yaw_bias = a.yaw_bias;
-      if (f.heading_step && t >= to_us(f.heading_step_start)) yaw_bias += f.heading_step_size;
+      if (f.heading_step && Faults::active(t, f.heading_step_start, f.heading_step_end)) yaw_bias += f.heading_step_size;
       AttitudeReading<Scalar>& r = readings_.attitude;
       r.attitude.roll = wrap_pi(truth.attitude.roll + a.roll_bias + draw(attitude_gen_, a.roll_pitch_noise));
       r.attitude.pitch = clamp(truth.attitude.pitch + a.pitch_bias + draw(attitude_gen_, a.roll_pitch_noise),
