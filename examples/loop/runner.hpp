@@ -55,6 +55,8 @@ struct LogRow {
   double t, north, east, alt, own_north, own_east, xtrack_true, xtrack_own, roll_cmd, airspeed_cmd;
   double wind_n, wind_e, wind_d, true_wind_n, true_wind_e, true_wind_d;
   int segment, imaging;
+  int on_leg;                           ///< 1: a sample of the leg metrics (a survey line, past the settle time)
+  LoopAutopilot::Diagnostics diag;      ///< what the estimators said in this step
 };
 
 /// Runs one flight of the named scenario; `log` (optional) receives a row per autopilot step.
