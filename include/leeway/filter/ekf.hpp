@@ -56,26 +56,25 @@ class Ekf : public detail::FilterCore<Scalar, Nx> {
     if (!std::isfinite(dt)) return Status::rejected_non_finite;
     if (!(dt > Scalar(0)) || dt > params_.dt_max) return Status::rejected_bad_dt;
     const StateVector x = model.propagate(this->x_, dt);
-    StateMatrix p;
     if constexpr (detail::has_identity_jacobian<Process>::value &&
                   detail::has_noise_diagonal<Process, StateVector, Scalar>::value) {
-      // P + diag(q): stays exactly symmetric, no symmetrization needed.
-      p = this->p_;
-      p.diagonal() += StateVector(model.noise_diagonal(this->x_, dt));
-      return this->commit_prediction(x, p, false);
+      // P + diag(q): only the diagonal changes, P stays exactly symmetric.
+      return this->commit_diagonal_prediction(x, this->p_.diagonal() + StateVector(model.noise_diagonal(this->x_, dt)));
     } else if constexpr (detail::has_identity_jacobian<Process>::value) {
-      p = this->p_ + StateMatrix(model.noise(this->x_, dt));
+      StateMatrix p = this->p_ + StateMatrix(model.noise(this->x_, dt));
+      return this->commit_prediction(x, p);
     } else {
       const StateMatrix f = model.jacobian(this->x_, dt);
-      p = f * this->p_ * f.transpose() + StateMatrix(model.noise(this->x_, dt));
+      StateMatrix p = f * this->p_ * f.transpose() + StateMatrix(model.noise(this->x_, dt));
+      return this->commit_prediction(x, p);
     }
-    return this->commit_prediction(x, p);
   }
 
   /// Measurement update with model M (size M::size, 1 to 4) and measurement z, gated by
   /// `gate`. Rejected, state unchanged: not_initialized; rejected_non_finite for a non-finite
   /// z or a non-finite h(x), H or R; numerically_singular for an innovation covariance that is
-  /// not positive definite or a non-finite result; rejected_gated when NIS fails the gate.
+  /// not positive definite or a non-finite result; rejected_gated when NIS fails the gate;
+  /// invalid_params for a gate that fails Gate::valid().
   template <class M>
   [[nodiscard]] Status update(const M& model, const Vector<Scalar, M::size>& z,
                               const Gate<Scalar>& gate = Gate<Scalar>::none()) noexcept {

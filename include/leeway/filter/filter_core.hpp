@@ -36,11 +36,16 @@ struct CovarianceBounds {
     return true;
   }
 
+  /// True when every variance of `diag` is inside its bounds (NaN counts as inside: the
+  /// finiteness checks catch it).
+  EIGEN_ALWAYS_INLINE bool inside(const Vector<Scalar, Nx>& diag) const noexcept {
+    return !((diag.array() > variance_max.array()).any() || (diag.array() < variance_min.array()).any());
+  }
+
   /// Applies the bounds to P in place (P symmetric).
   EIGEN_ALWAYS_INLINE void apply(Eigen::Matrix<Scalar, Nx, Nx>& p) const noexcept {
     // Fast exit (unrolled fixed-size comparisons) when every variance is inside its bounds.
-    const auto diag = p.diagonal().array();
-    if (!((diag > variance_max.array()).any() || (diag < variance_min.array()).any())) return;
+    if (inside(p.diagonal())) return;
     for (int i = 0; i < Nx; ++i) {
       const Scalar d = p(i, i);
       if (d > variance_max(i)) {
@@ -180,6 +185,9 @@ class FilterCore {
     if constexpr (Nz == 1) {
       return fuse_scalar(y(0), h, r(0, 0), gate);
     }
+    // A gate that fails Gate::valid() (sigma <= 0, NaN or infinite, an unknown level) would
+    // silently gate with a threshold nobody chose: rejected before anything is recorded.
+    if (!gate.valid()) return Status::invalid_params;
     const Eigen::Matrix<Scalar, Nx, Nz> pht = p_ * h.transpose();
     Eigen::Matrix<Scalar, Nz, Nz> s = h * pht + r;
     if constexpr (Nz > 1) symmetrize(s);
@@ -212,10 +220,14 @@ class FilterCore {
     return Status::ok;
   }
 
-  /// fuse() for a scalar measurement: no matrix inverse, the same Joseph form
-  /// M = P - k b^T, c = M h^T - k r, P+ = M - c k^T (b = P h^T, k = b / s), as coefficient-wise
-  /// (lazy) products that the compiler inlines for small fixed sizes.
+  /// fuse() for a scalar measurement: no matrix inverse, the Joseph form expanded for a row h
+  /// (b = P h^T, s = h b + r, k = b / s):
+  /// (I - k h) P (I - k h)^T + k r k^T = P - k b^T - b k^T + s k k^T,
+  /// evaluated on the lower triangle and mirrored, so P+ is exactly symmetric by construction.
   Status fuse_scalar(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r, const Gate<Scalar>& gate) noexcept {
+    // A gate that fails Gate::valid() (sigma <= 0, NaN or infinite, an unknown level) would
+    // silently gate with a threshold nobody chose: rejected before anything is recorded.
+    if (!gate.valid()) return Status::invalid_params;
     const StateVector b = p_.lazyProduct(h.transpose());
     const Scalar s = r + h.dot(b);
     const Scalar threshold = gate.threshold(1);
@@ -231,12 +243,9 @@ class FilterCore {
     }
     const StateVector k = b * s_inv;
     const StateVector x = x_ + k * y;
-    StateMatrix m;
-    for (int j = 0; j < Nx; ++j) m.col(j) = p_.col(j) - k * b(j);
-    const StateVector c = m.lazyProduct(h.transpose()) - k * r;
+    const StateVector sk = s * k;
     StateMatrix p;
-    for (int j = 0; j < Nx; ++j) p.col(j) = m.col(j) - c * k(j);
-    symmetrize(p);
+    joseph_scalar_lower<0, 0>(p, k, b, sk);
     bounds_.apply(p);
     if (!finite_result(x, p)) {
       record_scalar(y, s, nis, threshold, Status::numerically_singular);
@@ -246,6 +255,23 @@ class FilterCore {
     p_ = p;
     record_scalar(y, s, nis, threshold, Status::ok);
     return Status::ok;
+  }
+
+  /// P+(i, j) = P(i, j) - k_i b_j - b_i k_j + k_i (s k_j) for i >= j, mirrored; unrolled at
+  /// compile time (a runtime triangular loop is not unrolled by GCC at -O2).
+  template <int I, int J>
+  EIGEN_ALWAYS_INLINE void joseph_scalar_lower(StateMatrix& p, const StateVector& k, const StateVector& b,
+                                               const StateVector& sk) const noexcept {
+    if constexpr (J < Nx) {
+      if constexpr (I < Nx) {
+        const Scalar v = p_(I, J) - k(I) * b(J) - b(I) * k(J) + k(I) * sk(J);
+        p(I, J) = v;
+        p(J, I) = v;
+        joseph_scalar_lower<I + 1, J>(p, k, b, sk);
+      } else {
+        joseph_scalar_lower<J + 1, J + 1>(p, k, b, sk);
+      }
+    }
   }
 
   void record_scalar(Scalar y, Scalar s, Scalar nis, Scalar threshold, Status st) noexcept {
@@ -264,6 +290,20 @@ class FilterCore {
     if (!finite_result(x, p)) return Status::rejected_non_finite;
     x_ = x;
     p_ = p;
+    return Status::ok;
+  }
+
+  /// Commits a predicted state whose covariance differs from P only on the diagonal (d): in
+  /// place when d is finite and inside the bounds, else through commit_prediction.
+  Status commit_diagonal_prediction(const StateVector& x, const StateVector& d) noexcept {
+    if (!all_finite_fast(x, d)) return Status::rejected_non_finite;
+    if (!bounds_.inside(d)) {
+      StateMatrix p = p_;
+      p.diagonal() = d;
+      return commit_prediction(x, p, false);
+    }
+    x_ = x;
+    p_.diagonal() = d;
     return Status::ok;
   }
 
