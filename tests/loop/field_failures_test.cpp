@@ -181,12 +181,12 @@ TEMPLATE_TEST_CASE("PX4#22411: NPFG without a valid wind near zero ground speed 
     CHECK(out.roll_setpoint == S(0.25f));
   }
 
-  // The autopilot (NPFG, no wind source: wind_valid false) pushed back by a 17.5 m/s headwind
-  // for 60 s: GNSS says (-1.5, 0) m/s while the aircraft heads north at 16 m/s through the
-  // air, 20 m right of the line. The position filter's velocity correction takes the ground
-  // velocity from the model (air velocity) to the GNSS one through every speed near zero.
-  // Every step is accepted, the roll stays finite and within its limit, and in any step where
-  // NPFG rejects (ground speed below 0.1 m/s) the previous roll command is held.
+  // The autopilot (NPFG, no wind source: wind_valid false) held still over ground by a
+  // 16 m/s headwind for 60 s: GNSS says 0 m/s while the aircraft heads north at 16 m/s through
+  // the air, 20 m right of the line. The position filter's velocity correction takes the
+  // ground velocity from the model (air velocity) down to the GNSS one, below 0.1 m/s. Every
+  // step is accepted, the roll stays finite and within its limit, and in every step where NPFG
+  // rejects (ground speed below 0.1 m/s) the previous roll command is held; that happens.
   SurveyPlan<S, 8> plan;
   plan.count = plan.line_count = 1;
   plan.segments[0].kind = SurveySegment<S>::Kind::line;
@@ -202,14 +202,14 @@ TEMPLATE_TEST_CASE("PX4#22411: NPFG without a valid wind near zero ground speed 
   in.attitude_valid = in.gnss_valid = in.airspeed_valid = in.baro_valid = true;
   in.airspeed = S(16);
   in.baro_altitude = S(100);
-  in.gnss_velocity << S(-1.5), S(0), S(0);
+  in.gnss_velocity << S(0), S(0), S(0);
   AutopilotOutput<S> out;
-  S previous = S(0), pos_n = S(100);
+  S previous = S(0);
+  const S pos_n = S(100);
   int held = 0, bad = 0;
   const S roll_limit = p.heading.roll.roll_limit;
   REQUIRE_NO_ALLOCATION({
     for (int i = 0; i < 600; ++i) {
-      pos_n -= S(0.15f);
       in.gnss_position << pos_n, S(20), S(-100);
       in.gnss_fresh = i % 2 == 0;
       in.airspeed = S(16) + S(0.01f) * S(i % 3);
@@ -224,6 +224,7 @@ TEMPLATE_TEST_CASE("PX4#22411: NPFG without a valid wind near zero ground speed 
   });
   INFO("steps with the roll held: " << held);
   CHECK(bad == 0);
+  CHECK(held > 0);
 }
 
 TEMPLATE_TEST_CASE("ArduPilot#29113: a botched launch does not leave a wild wind estimate (WindEkf)", "[loop][field]",
