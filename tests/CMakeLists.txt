@@ -16,7 +16,7 @@ target_compile_options(leeway_test_support PUBLIC
 
 # Long statistical runs: LEEWAY_LONG_TESTS=1 in the environment selects the long mode of the
 # tests that have one (CI runs the short mode).
-set(leeway_layers core optim filter wind guidance control autopilot sim loop)
+set(leeway_layers core optim filter wind guidance control autopilot sim loop robustness)
 foreach(layer IN LISTS leeway_layers)
   file(GLOB layer_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp")
   if(layer_sources)
@@ -31,6 +31,12 @@ foreach(layer IN LISTS leeway_layers)
         LEEWAY_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/loop_out"
         LEEWAY_REPLAY_FLIGHT="$<TARGET_FILE:replay_flight>")
       add_dependencies(${target} replay_flight)
+    endif()
+    if(layer STREQUAL "robustness")
+      # The bad-input table: regenerated into the build tree, compared with the committed one.
+      target_compile_definitions(${target} PRIVATE
+        LEEWAY_ROBUSTNESS_OUT="${CMAKE_CURRENT_BINARY_DIR}/robustness.md"
+        LEEWAY_ROBUSTNESS_DOC="${PROJECT_SOURCE_DIR}/docs/robustness.md")
     endif()
     catch_discover_tests(${target}
       TEST_PREFIX "${layer}:"

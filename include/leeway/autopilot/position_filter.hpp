@@ -31,7 +31,8 @@ class PositionFilter {
     bool valid() const noexcept {
       return all_finite(position_noise, correction_noise, gnss_position_sigma, gnss_velocity_sigma, max_dt) &&
              position_noise > Scalar(0) && correction_noise > Scalar(0) && gnss_position_sigma > Scalar(0) &&
-             gnss_velocity_sigma > Scalar(0) && jump_accept_fixes > 0 && max_dt > Scalar(0);
+             gnss_velocity_sigma > Scalar(0) && jump_accept_fixes > 0 && max_dt > Scalar(0) &&
+             static_cast<int>(position_gate) < static_cast<int>(Confidence::count_);
     }
   };
 

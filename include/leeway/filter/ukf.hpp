@@ -112,6 +112,7 @@ class Ukf : public detail::FilterCore<Scalar, Nx> {
     using Z = Vector<Scalar, Nz>;
     if (!this->initialized_) return Status::not_initialized;
     if (!is_finite(z)) return Status::rejected_non_finite;
+    if (!gate.valid()) return Status::invalid_params;
     SigmaPoints chi;
     if (sigma_points(chi) != Status::ok) return Status::numerically_singular;
     Eigen::Matrix<Scalar, Nz, num_sigma> zeta;

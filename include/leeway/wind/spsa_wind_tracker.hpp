@@ -129,7 +129,8 @@ class SpsaWindTracker {
     Scalar pitot_fault_scale{Scalar(0.25)};     ///< |k - 1| above this latches a Pitot fault
     bool valid() const noexcept {
       return all_finite(sample_period, gain, perturbation, scale_sigma, bias_sigma, airspeed_sigma, nominal_airspeed,
-                        max_wind, vertical_time_constant, memory_time_constant) &&
+                        max_wind, vertical_time_constant, memory_time_constant, publish_time_constant,
+                        pitot_fault_scale) &&
              sample_period > Scalar(0) && min_samples >= 3 && min_samples <= Window && iterations_per_step >= 1 &&
              gain > Scalar(0) && perturbation > Scalar(0) && scale_sigma > Scalar(0) && bias_sigma > Scalar(0) &&
              airspeed_sigma > Scalar(0) && nominal_airspeed > Scalar(0) && max_wind > Scalar(0) &&
@@ -143,11 +144,14 @@ class SpsaWindTracker {
     PaperParams paper{};
     EngineeredParams engineered{};
     Scalar min_airspeed{5};    ///< an airspeed reading below this is not used [m/s]
+    /// A valid airspeed reading above this, or negative, is out of range: the step is rejected
+    /// [m/s] (WindEkf's airspeed_max).
+    Scalar max_airspeed{100};
     Scalar max_dt{Scalar(1)};  ///< longest accepted step [s]
     std::uint64_t seed{1};     ///< seed of the trial perturbations
     bool valid() const noexcept {
       return paper.valid() && engineered.valid() && is_finite(min_airspeed) && min_airspeed >= Scalar(0) &&
-             is_finite(max_dt) && max_dt > Scalar(0);
+             is_finite(max_airspeed) && max_airspeed > min_airspeed && is_finite(max_dt) && max_dt > Scalar(0);
     }
   };
 
@@ -195,16 +199,21 @@ class SpsaWindTracker {
     return Status::ok;
   }
 
-  /// One 10 Hz step. rejected_non_finite / rejected_bad_dt leave the state as it was;
-  /// not_observable when the step had nothing to learn from (no fix, no attitude, or, in the
-  /// paper form, no leg), with the forecast published unchanged.
+  /// One 10 Hz step. rejected_non_finite / rejected_bad_dt, rejected_out_of_range (a valid
+  /// airspeed reading that is negative or above max_airspeed) and, in the paper form,
+  /// degenerate_geometry (a leg of coinciding waypoints) leave the state and `out` as they
+  /// were; not_observable when the step had nothing to learn from (no fix, no attitude, or, in
+  /// the paper form, no leg), with the forecast published unchanged.
   [[nodiscard]] Status step(const Readings& in, Scalar dt, Output& out) noexcept {
     if (!all_finite(dt)) return Status::rejected_non_finite;
     if (!(dt > Scalar(0)) || dt > params_.max_dt) return Status::rejected_bad_dt;
     if (!all_finite(in.attitude.roll, in.attitude.pitch, in.attitude.yaw, in.position, in.gnss_velocity, in.airspeed,
                     in.leg_start, in.leg_end, in.wanted_course, in.target_altitude, in.air_climb_rate))
       return Status::rejected_non_finite;
+    if (in.airspeed_valid && !(in.airspeed >= Scalar(0) && in.airspeed <= params_.max_airspeed))
+      return Status::rejected_out_of_range;
     const Status st = params_.form == TrackerForm::paper ? step_paper(in, out) : step_engineered(in, dt, out);
+    if (st == Status::degenerate_geometry) return st;  // rejected before anything changed
     out.direction = theta_;
     out.strength = b_;
     out.vertical = h_;
@@ -223,6 +232,13 @@ class SpsaWindTracker {
   // Section 4.3.2 as printed.
   Status step_paper(const Readings& in, Output& out) noexcept {
     const PaperParams& pp = params_.paper;
+    // The leg is checked before the perturbation is drawn, so that a degenerate one changes nothing.
+    const bool learn = in.gnss_valid && in.on_leg;
+    LineProjection<Scalar> lp;
+    if (learn &&
+        project_on_line(Vector2<Scalar>(in.position.template head<2>()), in.leg_start, in.leg_end, lp) != Status::ok) {
+      return Status::degenerate_geometry;
+    }
     Vector3<Scalar> delta;
     for (int i = 0; i < 3; ++i) delta(i) = pp.beta * rademacher<Scalar>(gen_);
     // 4. u_t = u^_{t-1} + Delta_t: the previous forecast with the trial perturbation.
@@ -233,11 +249,7 @@ class SpsaWindTracker {
     out.airspeed = Scalar(0);
     out.samples = 0;
     out.converged = false;
-    if (!in.gnss_valid || !in.on_leg) return Status::not_observable;
-    LineProjection<Scalar> lp;
-    if (project_on_line(Vector2<Scalar>(in.position.template head<2>()), in.leg_start, in.leg_end, lp) != Status::ok) {
-      return Status::degenerate_geometry;
-    }
+    if (!learn) return Status::not_observable;
     // 2. The errors.
     const Scalar eps_theta = angle_diff(in.wanted_course, course_of(in.gnss_velocity.template head<2>()));
     const Scalar eps_b = std::abs(lp.cross_track);
