@@ -1,14 +1,18 @@
-// Shared by the filter harnesses (fuzz_kalman_filter, fuzz_ekf, fuzz_ukf): decoding of an
+// Shared by the filter harnesses (fuzz_kalman_filter, fuzz_ekf, fuzz_ukf; FilterGuard also by
+// fuzz_wind_ekf): the operation loop (run_filter), the nonlinear filters' shared steps, decoding of an
 // initial state and covariance, gates and covariance bounds, the test models, and the check
 // made after every call: finite state, covariance finite, exactly symmetric with a
 // non-negative diagonal, and a rejected call leaves state and covariance bit for bit.
 #pragma once
 
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 #include "fuzz_input.hpp"
 #include "leeway/filter/filter_core.hpp"
 #include "leeway/filter/gating.hpp"
+#include "leeway/filter/models.hpp"
 
 namespace leeway::fuzz {
 
@@ -50,11 +54,12 @@ CovarianceBounds<S, N> decode_bounds(Input& in) {
   return b;
 }
 
-/// Snapshot of a filter before a call; check() after it.
+/// Snapshot of a filter (or any estimator with initialized(), state() and covariance(): the
+/// wind layer's too) before a call; check() after it.
 template <class Filter>
 struct FilterGuard {
-  using X = typename Filter::StateVector;
-  using P = typename Filter::StateMatrix;
+  using X = std::decay_t<decltype(std::declval<const Filter&>().state())>;
+  using P = std::decay_t<decltype(std::declval<const Filter&>().covariance())>;
   const Filter& f;
   bool was_initialized;
   X x;
@@ -142,6 +147,62 @@ Eigen::Matrix<S, N, N> decode_noise(Input& in) {
   }
   Eigen::Matrix<S, N, N> r = in.matrix<Eigen::Matrix<S, N, N>>(S(2));
   return S(0.5) * (r + r.transpose());
+}
+
+/// The sequence of every filter harness: a decoded initial state and covariance and init, then,
+/// until the bytes run out, an operation byte in [0, ops]: ops re-initializes from a new decoded
+/// state, any other is step(op). Every call is checked by a FilterGuard.
+template <class Filter, class Step>
+void run_filter(Input& in, Filter& f, int ops, Step&& step) {
+  typename Filter::StateVector x0;
+  typename Filter::StateMatrix p0;
+  decode_init(in, x0, p0);
+  {
+    const FilterGuard<Filter> g(f);
+    g.check(f.init(x0, p0));
+  }
+  while (!in.done()) {
+    const FilterGuard<Filter> g(f);
+    const int op = in.range(0, ops);
+    Status st;
+    if (op == ops) {
+      decode_init(in, x0, p0);
+      st = f.init(x0, p0);
+    } else {
+      st = step(op);
+    }
+    g.check(st);
+  }
+}
+
+/// The operations the nonlinear filters (Ekf, Ukf on 3 states) share: 0 predict with the turn
+/// model, 1 predict with a random walk, 2 update with the range, 3 with the pose.
+template <class S, class Filter>
+Status nonlinear_filter_step(Input& in, Filter& f, int op) {
+  switch (op) {
+    case 0: {
+      TurnProcess<S> pm;
+      pm.speed = in.scalar<S>(S(30));
+      pm.turn_rate = in.scalar<S>(S(1));
+      for (int i = 0; i < 3; ++i) pm.q(i) = in.magnitude<S>(S(1));
+      return f.predict(pm, in.scalar<S>(S(1)));
+    }
+    case 1: {
+      RandomWalk<S, 3> rw;
+      for (int i = 0; i < 3; ++i) rw.density(i) = in.magnitude<S>(S(1));
+      return f.predict(rw, in.scalar<S>(S(1)));
+    }
+    case 2: {
+      RangeMeasurement<S> rm;
+      rm.var = in.scalar<S>(S(1));
+      return f.update(rm, in.scalar<S>(S(200)), decode_gate<S>(in));
+    }
+    default: {
+      PoseMeasurement<S> pm;
+      pm.r = decode_noise<S, 3>(in);
+      return f.update(pm, in.matrix<Vector<S, 3>>(S(100)), decode_gate<S>(in));
+    }
+  }
 }
 
 }  // namespace leeway::fuzz

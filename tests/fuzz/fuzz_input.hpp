@@ -14,6 +14,8 @@
 
 #include <Eigen/Core>
 
+#include "leeway/core/status.hpp"
+
 namespace leeway::fuzz {
 
 [[noreturn]] inline void fail(const char* what, const char* file, int line) {
@@ -126,6 +128,14 @@ class Input {
   std::size_t pos_{0};
 };
 
+/// set_params with the check every harness makes: accepted exactly when p.valid().
+template <class Block, class Params>
+Status set_params_checked(Block& b, const Params& p) {
+  const Status st = b.set_params(p);
+  LEEWAY_FUZZ_CHECK((st == Status::ok) == p.valid());
+  return st;
+}
+
 /// True when every coefficient is finite.
 template <class Derived>
 bool finite(const Eigen::DenseBase<Derived>& m) noexcept {
@@ -164,3 +174,16 @@ bool same_bits(S a, S b) noexcept {
 }
 
 }  // namespace leeway::fuzz
+
+/// Defines the libFuzzer entry point of a harness whose `template <class S> void run(Input&)`
+/// runs one Scalar: the first byte picks float (odd) or double (even), the rest is run's.
+#define LEEWAY_FUZZ_FLOAT_AND_DOUBLE(run)                                              \
+  extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
+    ::leeway::fuzz::Input in(data, size);                                              \
+    if (in.boolean()) {                                                                \
+      run<float>(in);                                                                  \
+    } else {                                                                           \
+      run<double>(in);                                                                 \
+    }                                                                                  \
+    return 0;                                                                          \
+  }

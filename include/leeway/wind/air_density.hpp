@@ -55,12 +55,14 @@ template <class Scalar>
 
 /// True airspeed from equivalent (or indicated, see above) airspeed and density.
 /// Rejected (`tas` unchanged): rejected_non_finite; rejected_out_of_range for a negative
-/// airspeed or a density outside (0.01, 2] kg/m^3.
+/// airspeed, a density outside (0.01, 2] kg/m^3 or a result that overflows.
 template <class Scalar>
 [[nodiscard]] inline Status true_from_equivalent_airspeed(Scalar eas, Scalar rho, Scalar& tas) noexcept {
   if (!all_finite(eas, rho)) return Status::rejected_non_finite;
   if (!(eas >= Scalar(0)) || !(rho > Scalar(0.01f) && rho <= Scalar(2))) return Status::rejected_out_of_range;
-  tas = eas * std::sqrt(Isa<Scalar>::rho0 / rho);
+  const Scalar t = eas * std::sqrt(Isa<Scalar>::rho0 / rho);
+  if (!is_finite(t)) return Status::rejected_out_of_range;  // found by fuzz_wind_triangle
+  tas = t;
   return Status::ok;
 }
 
@@ -69,7 +71,9 @@ template <class Scalar>
 [[nodiscard]] inline Status equivalent_from_true_airspeed(Scalar tas, Scalar rho, Scalar& eas) noexcept {
   if (!all_finite(tas, rho)) return Status::rejected_non_finite;
   if (!(tas >= Scalar(0)) || !(rho > Scalar(0.01f) && rho <= Scalar(2))) return Status::rejected_out_of_range;
-  eas = tas * std::sqrt(rho / Isa<Scalar>::rho0);
+  const Scalar e = tas * std::sqrt(rho / Isa<Scalar>::rho0);
+  if (!is_finite(e)) return Status::rejected_out_of_range;
+  eas = e;
   return Status::ok;
 }
 

@@ -52,7 +52,8 @@ inline Status check_kinematics(const Kinematics<Scalar>& k, Quaternion<Scalar>& 
 
 /// The 3-D triangle: wind (NED, blowing toward) = v_e + T_el (u_l + Omega_l x O). Rejected
 /// (`wind` unchanged): rejected_non_finite; rejected_out_of_range for a negative airspeed,
-/// |alpha| >= pi/2 or |beta| > pi/2; degenerate_geometry for a zero-norm quaternion.
+/// |alpha| >= pi/2 or |beta| > pi/2, or finite inputs so large that the wind overflows;
+/// degenerate_geometry for a zero-norm quaternion.
 template <class Scalar>
 [[nodiscard]] inline Status wind_from_air_data(const Kinematics<Scalar>& k, const AirData<Scalar>& a,
                                                Vector3<Scalar>& wind) noexcept {
@@ -65,14 +66,17 @@ template <class Scalar>
   const Status st = detail::check_kinematics(k, q);
   if (st != Status::ok) return st;
   const Vector3<Scalar> u_l = -body_air_velocity(a);
-  wind = k.ground_velocity + body_to_ned(q, Vector3<Scalar>(u_l + k.body_rates.cross(k.lever_arm)));
+  const Vector3<Scalar> w = k.ground_velocity + body_to_ned(q, Vector3<Scalar>(u_l + k.body_rates.cross(k.lever_arm)));
+  if (!is_finite(w)) return Status::rejected_out_of_range;  // found by fuzz_wind_triangle
+  wind = w;
   return Status::ok;
 }
 
 /// The inverse: what the probe reads in `wind`. The probe's air velocity in body axes is
 /// T_el^T (v_e - w) + Omega_l x O. Rejected (`out` unchanged): rejected_non_finite,
 /// degenerate_geometry (zero quaternion), not_observable when the probe does not move
-/// through the air or moves backwards (u <= 0: angle of attack undefined).
+/// through the air or moves backwards (u <= 0: angle of attack undefined),
+/// rejected_out_of_range when finite inputs are so large that the airspeed overflows.
 template <class Scalar>
 [[nodiscard]] inline Status air_data_from_wind(const Kinematics<Scalar>& k, const Vector3<Scalar>& wind,
                                                AirData<Scalar>& out) noexcept {
@@ -82,6 +86,7 @@ template <class Scalar>
   if (st != Status::ok) return st;
   const Vector3<Scalar> v = ned_to_body(q, Vector3<Scalar>(k.ground_velocity - wind)) + k.body_rates.cross(k.lever_arm);
   const Scalar speed = v.norm();
+  if (!is_finite(speed)) return Status::rejected_out_of_range;  // found by fuzz_wind_triangle
   if (!(speed > Scalar(0)) || !(v(0) > Scalar(0))) return Status::not_observable;
   out.true_airspeed = speed;
   out.alpha = std::atan2(v(2), v(0));
@@ -105,13 +110,15 @@ template <class Scalar>
 
 /// Pitot-only case (heading, true airspeed; zero sideslip, level flight): the core 2-D
 /// triangle, wind = v_ground - V (cos psi, sin psi). Rejected (`wind` unchanged):
-/// rejected_non_finite, rejected_out_of_range for a negative airspeed.
+/// rejected_non_finite, rejected_out_of_range for a negative airspeed or a wind that overflows.
 template <class Scalar>
 [[nodiscard]] inline Status wind_from_airspeed(const Vector2<Scalar>& ground_velocity, Scalar heading,
                                                Scalar true_airspeed, Vector2<Scalar>& wind) noexcept {
   if (!all_finite(ground_velocity, heading, true_airspeed)) return Status::rejected_non_finite;
   if (!(true_airspeed >= Scalar(0))) return Status::rejected_out_of_range;
-  wind = wind_from_triangle(ground_velocity, heading, true_airspeed);
+  const Vector2<Scalar> w = wind_from_triangle(ground_velocity, heading, true_airspeed);
+  if (!is_finite(w)) return Status::rejected_out_of_range;
+  wind = w;
   return Status::ok;
 }
 
