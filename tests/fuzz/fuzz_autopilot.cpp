@@ -40,8 +40,7 @@ void run(leeway::fuzz::Input& in) {
   if (in.boolean()) params.cruise_airspeed = in.scalar<S>(S(30));
   if (in.boolean()) params.triangle_time_constant = in.scalar<S>(S(20));
   if (in.boolean()) params.max_dt = in.scalar<S>(S(1));
-  const Status ps = ap.set_params(params);
-  LEEWAY_FUZZ_CHECK((ps == Status::ok) == params.valid());
+  (void)set_params_checked(ap, params);
   LEEWAY_FUZZ_CHECK(ap.set_mission(mission<S>()) == Status::ok);
   AutopilotReadings<S> r;
   while (!in.done()) {
@@ -85,12 +84,4 @@ void run(leeway::fuzz::Input& in) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  leeway::fuzz::Input in(data, size);
-  if (in.boolean()) {
-    run<float>(in);
-  } else {
-    run<double>(in);
-  }
-  return 0;
-}
+LEEWAY_FUZZ_FLOAT_AND_DOUBLE(run)

@@ -22,47 +22,25 @@ void run(leeway::fuzz::Input& in) {
   m.r = decode_noise<S, 2>(in);
   const Status ms = kf.set_model(m);
   LEEWAY_FUZZ_CHECK((ms == Status::ok) == m.valid());
-  Vector<S, 3> x0;
-  Eigen::Matrix<S, 3, 3> p0;
-  decode_init(in, x0, p0);
-  {
-    const FilterGuard<Kf> g(kf);
-    g.check(kf.init(x0, p0));
-  }
-  while (!in.done()) {
-    const FilterGuard<Kf> g(kf);
-    Status st = Status::ok;
-    switch (in.range(0, 4)) {
-      case 0: st = kf.predict(Vector<S, 1>(in.scalar<S>(S(10)))); break;
-      case 1: st = kf.update(in.matrix<Vector<S, 2>>(S(100)), decode_gate<S>(in)); break;
+  run_filter(in, kf, 4, [&](int op) {
+    switch (op) {
+      case 0: return kf.predict(Vector<S, 1>(in.scalar<S>(S(10))));
+      case 1: return kf.update(in.matrix<Vector<S, 2>>(S(100)), decode_gate<S>(in));
       case 2: {
         LinearMeasurement<S, 1, 3> lm;
         lm.h = in.matrix<Eigen::Matrix<S, 1, 3>>(S(1));
         lm.r = decode_noise<S, 1>(in);
-        st = kf.update(lm, Vector<S, 1>(in.scalar<S>(S(100))), decode_gate<S>(in));
-        break;
+        return kf.update(lm, Vector<S, 1>(in.scalar<S>(S(100))), decode_gate<S>(in));
       }
-      case 3: {
+      default: {
         typename Kf::Params p;
         p.bounds = decode_bounds<S, 3>(in);
-        st = kf.set_params(p);
-        LEEWAY_FUZZ_CHECK((st == Status::ok) == p.valid());
-        break;
+        return set_params_checked(kf, p);
       }
-      default: decode_init(in, x0, p0); st = kf.init(x0, p0); break;
     }
-    g.check(st);
-  }
+  });
 }
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  leeway::fuzz::Input in(data, size);
-  if (in.boolean()) {
-    run<float>(in);
-  } else {
-    run<double>(in);
-  }
-  return 0;
-}
+LEEWAY_FUZZ_FLOAT_AND_DOUBLE(run)

@@ -26,8 +26,7 @@ void run(leeway::fuzz::Input& in) {
       p.min_l1_distance = in.scalar<S>(S(1));
       p.max_dt = in.scalar<S>(S(1));
       const typename L1Guidance<S>::Params before = g.params();
-      const Status st = g.set_params(p);
-      LEEWAY_FUZZ_CHECK((st == Status::ok) == p.valid());
+      const Status st = set_params_checked(g, p);
       if (st != Status::ok) LEEWAY_FUZZ_CHECK(same_bits(g.params().period, before.period));
       limit = std::fmax(limit, g.params().xtrack_i_limit);
       continue;
@@ -60,12 +59,4 @@ void run(leeway::fuzz::Input& in) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  leeway::fuzz::Input in(data, size);
-  if (in.boolean()) {
-    run<float>(in);
-  } else {
-    run<double>(in);
-  }
-  return 0;
-}
+LEEWAY_FUZZ_FLOAT_AND_DOUBLE(run)

@@ -58,8 +58,7 @@ void run(leeway::fuzz::Input& in) {
       p.airspeed_max = in.scalar<S>(S(40));
       p.min_ground_speed = in.scalar<S>(S(10));
       p.airspeed_buffer = in.scalar<S>(S(3));
-      const Status st = g.set_params(p);
-      LEEWAY_FUZZ_CHECK((st == Status::ok) == p.valid());
+      (void)set_params_checked(g, p);
       continue;
     }
     const Vector2<S> wind = in.matrix<Vector2<S>>(S(30));
@@ -91,11 +90,7 @@ void run(leeway::fuzz::Input& in) {
     out.roll_setpoint = S(12345);
     Status st;
     if (op == 3) {
-      PathPoint<S> pp;
-      const S track = in.scalar<S>(S(4));  // a unit tangent, as every path's evaluate gives
-      pp.tangent = Vector2<S>(std::cos(track), std::sin(track));
-      pp.curvature = in.scalar<S>(S(0.02));
-      pp.cross_track = in.scalar<S>(S(200));
+      const PathPoint<S> pp = decode_path_point<S>(in);
       NpfgCourse<S> c;
       c.feasibility = S(-1);
       st = g.guide(pp, vg, wind, c);
@@ -107,11 +102,7 @@ void run(leeway::fuzz::Input& in) {
       continue;
     }
     if (op == 4) {
-      PathPoint<S> pp;
-      const S track = in.scalar<S>(S(4));  // a unit tangent, as every path's evaluate gives
-      pp.tangent = Vector2<S>(std::cos(track), std::sin(track));
-      pp.curvature = in.scalar<S>(S(0.02));
-      pp.cross_track = in.scalar<S>(S(200));
+      const PathPoint<S> pp = decode_path_point<S>(in);
       st = g.update(pp, vg, heading, airspeed, wind, wind_valid, out);
     } else if (op == 5 || op == 6) {
       st = g.update_line(p, vg, heading, airspeed, decode_line<S>(in), wind, wind_valid, out);
@@ -131,12 +122,4 @@ void run(leeway::fuzz::Input& in) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  leeway::fuzz::Input in(data, size);
-  if (in.boolean()) {
-    run<float>(in);
-  } else {
-    run<double>(in);
-  }
-  return 0;
-}
+LEEWAY_FUZZ_FLOAT_AND_DOUBLE(run)

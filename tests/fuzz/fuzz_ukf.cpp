@@ -1,8 +1,8 @@
 // Fuzz harness: Ukf<Scalar, 3> (filter/ukf.hpp). Bytes -> an initial state and covariance,
-// the sigma-point spread (alpha, beta, kappa), then predicts with a nonlinear turn model and a
-// random walk, updates with a nonlinear range (scalar), a pose with a wrapped heading residual (size 3), gates and covariance bounds.
-// After every call: finite state, covariance finite, symmetric, diagonal >= 0; a rejected
-// call changes nothing (filter_fuzz.hpp).
+// then predicts with a nonlinear turn model and a random walk, updates with a nonlinear range
+// (scalar), a pose with a wrapped heading residual (size 3), gates, covariance bounds and the
+// sigma-point spread (alpha, beta, kappa). After every call: finite state, covariance finite,
+// symmetric, diagonal >= 0; a rejected call changes nothing (filter_fuzz.hpp).
 #include "filter_fuzz.hpp"
 #include "leeway/filter/ukf.hpp"
 
@@ -14,68 +14,18 @@ void run(leeway::fuzz::Input& in) {
   using namespace leeway::fuzz;
   using F = Ukf<S, 3>;
   F f;
-  Vector<S, 3> x0;
-  Eigen::Matrix<S, 3, 3> p0;
-  decode_init(in, x0, p0);
-  {
-    const FilterGuard<F> g(f);
-    g.check(f.init(x0, p0));
-  }
-  while (!in.done()) {
-    const FilterGuard<F> g(f);
-    Status st = Status::ok;
-    switch (in.range(0, 5)) {
-      case 0: {
-        TurnProcess<S> pm;
-        pm.speed = in.scalar<S>(S(30));
-        pm.turn_rate = in.scalar<S>(S(1));
-        for (int i = 0; i < 3; ++i) pm.q(i) = in.magnitude<S>(S(1));
-        st = f.predict(pm, in.scalar<S>(S(1)));
-        break;
-      }
-      case 1: {
-        RandomWalk<S, 3> rw;
-        for (int i = 0; i < 3; ++i) rw.density(i) = in.magnitude<S>(S(1));
-        st = f.predict(rw, in.scalar<S>(S(1)));
-        break;
-      }
-      case 2: {
-        RangeMeasurement<S> rm;
-        rm.var = in.scalar<S>(S(1));
-        st = f.update(rm, in.scalar<S>(S(200)), decode_gate<S>(in));
-        break;
-      }
-      case 3: {
-        PoseMeasurement<S> pm;
-        pm.r = decode_noise<S, 3>(in);
-        st = f.update(pm, in.matrix<Vector<S, 3>>(S(100)), decode_gate<S>(in));
-        break;
-      }
-      case 4: {
-        typename F::Params p;
-        p.dt_max = in.scalar<S>(S(2));
-        p.alpha = in.scalar<S>(S(2));
-        p.beta = in.scalar<S>(S(4));
-        p.kappa = in.scalar<S>(S(3));
-        p.bounds = decode_bounds<S, 3>(in);
-        st = f.set_params(p);
-        LEEWAY_FUZZ_CHECK((st == Status::ok) == p.valid());
-        break;
-      }
-      default: decode_init(in, x0, p0); st = f.init(x0, p0); break;
-    }
-    g.check(st);
-  }
+  run_filter(in, f, 5, [&](int op) {
+    if (op < 4) return nonlinear_filter_step<S>(in, f, op);
+    typename F::Params p;
+    p.dt_max = in.scalar<S>(S(2));
+    p.alpha = in.scalar<S>(S(2));
+    p.beta = in.scalar<S>(S(4));
+    p.kappa = in.scalar<S>(S(3));
+    p.bounds = decode_bounds<S, 3>(in);
+    return set_params_checked(f, p);
+  });
 }
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  leeway::fuzz::Input in(data, size);
-  if (in.boolean()) {
-    run<float>(in);
-  } else {
-    run<double>(in);
-  }
-  return 0;
-}
+LEEWAY_FUZZ_FLOAT_AND_DOUBLE(run)

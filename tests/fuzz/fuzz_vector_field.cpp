@@ -18,8 +18,7 @@ void run(leeway::fuzz::Input& in) {
       p.course_inf = in.scalar<S>(S(1.5));
       p.k_line = in.scalar<S>(S(0.1));
       p.k_orbit = in.scalar<S>(S(4));
-      const Status st = g.set_params(p);
-      LEEWAY_FUZZ_CHECK((st == Status::ok) == p.valid());
+      (void)set_params_checked(g, p);
       continue;
     }
     const Vector2<S> p = in.matrix<Vector2<S>>(S(1000));
@@ -48,12 +47,4 @@ void run(leeway::fuzz::Input& in) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  leeway::fuzz::Input in(data, size);
-  if (in.boolean()) {
-    run<float>(in);
-  } else {
-    run<double>(in);
-  }
-  return 0;
-}
+LEEWAY_FUZZ_FLOAT_AND_DOUBLE(run)

@@ -1,6 +1,8 @@
 // Shared by the guidance harnesses: decoded paths (line, orbit) and the output checks.
 #pragma once
 
+#include <cmath>
+
 #include "fuzz_input.hpp"
 #include "leeway/guidance/path.hpp"
 
@@ -21,6 +23,18 @@ OrbitPath<S> decode_orbit(Input& in) {
   o.radius = in.scalar<S>(S(300));
   o.direction = in.range(-2, 2);
   return o;
+}
+
+/// A path point as every path's evaluate gives it: a unit tangent (from a decoded track
+/// angle), a curvature and a cross-track error.
+template <class S>
+PathPoint<S> decode_path_point(Input& in) {
+  PathPoint<S> pp;
+  const S track = in.scalar<S>(S(4));
+  pp.tangent = Vector2<S>(std::cos(track), std::sin(track));
+  pp.curvature = in.scalar<S>(S(0.02));
+  pp.cross_track = in.scalar<S>(S(200));
+  return pp;
 }
 
 /// An angle command in (-pi, pi] (tolerance: atan2 results may equal -pi in rounding).
