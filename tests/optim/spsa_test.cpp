@@ -677,3 +677,39 @@ TEMPLATE_TEST_CASE("no heap allocation for N = 1, 2, 10, 33, 100", "[spsa]", flo
   no_alloc_run<TestType, 33>();
   no_alloc_run<TestType, 100>();
 }
+
+TEMPLATE_TEST_CASE("configure() in place equals a freshly constructed optimizer", "[spsa]", float, double) {
+  // The tracker re-configures its optimizer in place (a temporary costs 0.8 KB of stack on the
+  // MCU); after reset() the run must be bit for bit the one of a new object with those params.
+  using S = TestType;
+  using Opt = Spsa<S, 2>;
+  typename Opt::Params first;
+  first.seed = 7;
+  first.gains.a = S(0.3f);
+  typename Opt::Params second;
+  second.seed = 99;
+  second.gains.a = S(0.1f);
+  second.gains.c = S(0.05f);
+  second.lower = Vector<S, 2>(S(-2), S(-2));
+  second.upper = Vector<S, 2>(S(2), S(2));
+  Opt used(first);
+  REQUIRE(used.reset(Vector<S, 2>(S(1), S(1))) == Status::ok);
+  for (int k = 0; k < 25; ++k) REQUIRE(used.tell(quad2<S>(used.ask())) == Status::ok);  // dirty state
+  REQUIRE_NO_ALLOCATION({ used.configure(second); });
+  Opt fresh(second);
+  const Vector<S, 2> x0(S(1.5f), S(-0.5f));
+  REQUIRE(used.reset(x0) == Status::ok);
+  REQUIRE(fresh.reset(x0) == Status::ok);
+  for (int k = 0; k < 40; ++k) {
+    REQUIRE(used.ask() == fresh.ask());
+    const S y = quad2<S>(fresh.ask());
+    REQUIRE(used.tell(y) == fresh.tell(y));
+  }
+  CHECK(used.x() == fresh.x());
+  CHECK(used.iteration() == fresh.iteration());
+  CHECK(used.evaluations() == fresh.evaluations());
+  // Invalid parameters are reported by reset(), as for a constructed optimizer.
+  second.gains.a = S(-1);
+  used.configure(second);
+  CHECK(used.reset(x0) == Status::invalid_params);
+}

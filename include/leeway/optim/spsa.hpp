@@ -223,25 +223,18 @@ class Spsa {
   /// (minimize() does it).
   explicit Spsa(const Params& p = Params()) noexcept
       : p_(p), schedule_(p.gains), source_(p.perturbation), rng_(p.seed), params_ok_(p.valid()) {
-    bounded_ = (p_.lower.array() > -std::numeric_limits<Scalar>::infinity()).any() ||
-               (p_.upper.array() < std::numeric_limits<Scalar>::infinity()).any();
-    scaled_ = !(p_.scale.array() == Scalar(1)).all();
-    direct_ = !p_.blocking && !clipping_();
-    extras_ = p_.tail > 0 || p_.stall_window > 0;
-    theta_.setZero();
-    point_.setZero();
-    delta_.setOnes();
-    pert_.setZero();
-    weight_.setOnes();
-    grad_.setZero();
-    step_.setZero();
-    tilde_.setOnes();
-    pert_tilde_.setZero();
-    weight_tilde_.setOnes();
-    tail_sum_.setZero();
-    hbar_.setZero();
-    hsum_.setZero();
-    chol_.setZero();
+    configure_derived();
+  }
+
+  /// Re-configures this optimizer in place as Spsa(p) would (no temporary: the object is a few
+  /// hundred bytes, too much for a small stack); reset() must be called again.
+  void configure(const Params& p) noexcept {
+    p_ = p;
+    schedule_ = Schedule(p.gains);
+    source_ = Perturbation(p.perturbation);
+    rng_ = Pcg32(p.seed);
+    params_ok_ = p.valid();
+    configure_derived();
   }
 
   /// Starts a run at x0: restarts the generator from the seed and the perturbation source,
@@ -820,6 +813,30 @@ class Spsa {
     begin_iteration_();
     return rejections_ >= p_.max_rejections ? Status::too_many_rejections : Status::rejected_non_finite;
   }
+
+  // What the constructor and configure() derive from p_, and the working vectors' start values.
+  void configure_derived() noexcept {
+    bounded_ = (p_.lower.array() > -std::numeric_limits<Scalar>::infinity()).any() ||
+               (p_.upper.array() < std::numeric_limits<Scalar>::infinity()).any();
+    scaled_ = !(p_.scale.array() == Scalar(1)).all();
+    direct_ = !p_.blocking && !clipping_();
+    extras_ = p_.tail > 0 || p_.stall_window > 0;
+    theta_.setZero();
+    point_.setZero();
+    delta_.setOnes();
+    pert_.setZero();
+    weight_.setOnes();
+    grad_.setZero();
+    step_.setZero();
+    tilde_.setOnes();
+    pert_tilde_.setZero();
+    weight_tilde_.setOnes();
+    tail_sum_.setZero();
+    hbar_.setZero();
+    hsum_.setZero();
+    chol_.setZero();
+  }
+
 
   Params p_;
   Schedule schedule_;
