@@ -107,8 +107,12 @@ class SpsaWindTracker {
     Scalar alpha3{Scalar(0.02)};  ///< vertical gain [1/m]
     Scalar beta{Scalar(0.1)};     ///< trial perturbation size, the same for theta [rad], b and h [m/s]
     bool valid() const noexcept {
+      // At most 1: larger gains (per unit error) or trial perturbations (1 rad, 1 m/s) are no
+      // longer small approximation steps, and with the readings' range (step()) every step stays
+      // below 1e7 (found by fuzz_spsa_wind_tracker: gains near the largest double overflowed).
       return all_finite(alpha1, alpha2, alpha3, beta) && alpha1 > Scalar(0) && alpha2 > Scalar(0) &&
-             alpha3 > Scalar(0) && beta > Scalar(0);
+             alpha3 > Scalar(0) && beta > Scalar(0) && alpha1 <= Scalar(1) && alpha2 <= Scalar(1) &&
+             alpha3 <= Scalar(1) && beta <= Scalar(1);
     }
   };
 
@@ -210,6 +214,14 @@ class SpsaWindTracker {
     if (!all_finite(in.attitude.roll, in.attitude.pitch, in.attitude.yaw, in.position, in.gnss_velocity, in.airspeed,
                     in.leg_start, in.leg_end, in.wanted_course, in.target_altitude, in.air_climb_rate))
       return Status::rejected_non_finite;
+    // Physical range, as the autopilot's (found by fuzz_spsa_wind_tracker: a far position made
+    // the paper form's cross-track error, and so its estimates, overflow): positions, leg
+    // and altitude within 1000 km, speeds below 300 m/s; rejected_out_of_range changes nothing.
+    const Scalar max_pos = Scalar(1e6f), max_speed = Scalar(300);
+    if (!(in.position.cwiseAbs().maxCoeff() <= max_pos && in.leg_start.cwiseAbs().maxCoeff() <= max_pos &&
+          in.leg_end.cwiseAbs().maxCoeff() <= max_pos && std::abs(in.target_altitude) <= max_pos &&
+          in.gnss_velocity.cwiseAbs().maxCoeff() <= max_speed && std::abs(in.air_climb_rate) <= max_speed))
+      return Status::rejected_out_of_range;
     if (in.airspeed_valid && !(in.airspeed >= Scalar(0) && in.airspeed <= params_.max_airspeed))
       return Status::rejected_out_of_range;
     const Status st = params_.form == TrackerForm::paper ? step_paper(in, out) : step_engineered(in, dt, out);

@@ -1,0 +1,86 @@
+// Regression tests for the findings of fuzz_spsa_wind_tracker: paper-form gains near the
+// largest double, and readings far beyond the physical range, overflowed the estimates while
+// step() returned ok. Both are now refused (invalid_params, rejected_out_of_range) with nothing
+// changed.
+#include <catch2/catch.hpp>
+
+#include "leeway/wind/spsa_wind_tracker.hpp"
+#include "support/no_alloc.hpp"
+
+using namespace leeway;
+
+TEMPLATE_TEST_CASE("fuzz_spsa_wind_tracker: paper gains and perturbation are bounded by 1", "[wind][tracker][fuzz]",
+                   float, double) {
+  using S = TestType;
+  // Found by fuzz_spsa_wind_tracker: alpha and beta near sqrt(max) were valid, and one step
+  // alpha beta eps overflowed the direction estimate into NaN.
+  using Tracker = SpsaWindTracker<S>;
+  typename Tracker::Params p;
+  p.form = TrackerForm::paper;
+  CHECK(p.valid());
+  p.paper.beta = S(1);
+  p.paper.alpha1 = p.paper.alpha2 = p.paper.alpha3 = S(1);
+  CHECK(p.valid());
+  Tracker t;
+  for (int i = 0; i < 4; ++i) {
+    typename Tracker::Params q = p;
+    S* field[4] = {&q.paper.alpha1, &q.paper.alpha2, &q.paper.alpha3, &q.paper.beta};
+    *field[i] = S(1.01f);
+    CHECK_FALSE(q.valid());
+    CHECK(t.set_params(q) == Status::invalid_params);
+  }
+  CHECK(t.set_params(p) == Status::ok);
+}
+
+TEMPLATE_TEST_CASE("fuzz_spsa_wind_tracker: readings beyond the physical range are rejected, nothing changes",
+                   "[wind][tracker][fuzz]", float, double) {
+  using S = TestType;
+  // Found by fuzz_spsa_wind_tracker: a position near the largest float made the paper form's
+  // cross-track error, and with it the strength estimate, overflow while step() returned ok.
+  using Tracker = SpsaWindTracker<S>;
+  TrackerReadings<S> good;
+  good.attitude_valid = true;
+  good.gnss_velocity = Vector3<S>(S(15), S(2), S(0));
+  good.gnss_valid = true;
+  good.gnss_fresh = true;
+  good.airspeed = S(14);
+  good.airspeed_valid = true;
+  good.position = Vector3<S>(S(100), S(30), S(-100));
+  good.leg_end = Vector2<S>(S(1000), S(0));
+  good.on_leg = true;
+  for (const TrackerForm form : {TrackerForm::paper, TrackerForm::engineered}) {
+    typename Tracker::Params p;
+    p.form = form;
+    Tracker hit, clean;
+    REQUIRE(hit.set_params(p) == Status::ok);
+    REQUIRE(clean.set_params(p) == Status::ok);
+    // Each reading out of range in turn: 1e7 m away (limit 1e6 m), 400 m/s (limit 300 m/s).
+    for (int i = 0; i < 6; ++i) {
+      TrackerReadings<S> bad = good;
+      switch (i) {
+        case 0: bad.position(0) = S(1e7f); break;
+        case 1: bad.leg_start(1) = S(-1e7f); break;
+        case 2: bad.leg_end(0) = S(1e7f); break;
+        case 3: bad.target_altitude = S(1e7f); break;
+        case 4: bad.gnss_velocity(2) = S(400); break;
+        default: bad.air_climb_rate = S(-400); break;
+      }
+      TrackerOutput<S> out;
+      out.direction = S(123);
+      Status st = Status::ok;
+      REQUIRE_NO_ALLOCATION({ st = hit.step(bad, S(0.1), out); });
+      CHECK(st == Status::rejected_out_of_range);
+      CHECK(out.direction == S(123));
+    }
+    // The state did not move: the same next step as a tracker that never saw the bad readings.
+    for (int k = 0; k < 20; ++k) {
+      TrackerOutput<S> a, b;
+      REQUIRE(hit.step(good, S(0.1), a) == clean.step(good, S(0.1), b));
+      CHECK(a.direction == b.direction);
+      CHECK(a.strength == b.strength);
+      CHECK(a.wind == b.wind);
+      CHECK(a.control == b.control);
+      CHECK(hit.parameters() == clean.parameters());
+    }
+  }
+}
