@@ -1,8 +1,8 @@
 # Size and stack report of the Cortex-M4F firmware (markdown, printed and written to OUT):
-# text/data/bss of the whole ELFs (arm-none-eabi-size, libm and startup included), the code
-# of each block's step function leeway_step_* (nm; inlined callees counted in their caller),
-# its own stack frame (-fstack-usage), and the stack high-water mark of the complete 10 Hz step
-# measured in QEMU on a painted stack (the whole call tree, library calls included).
+# text/data/bss of the whole ELFs (arm-none-eabi-size, libm and startup included), the complete
+# 10 Hz step and each block of it as the text of an ELF calling only it minus a baseline ELF
+# without it, and the stack high-water mark of the complete 10 Hz step measured in QEMU on a
+# painted stack (the whole call tree, library calls included).
 include(${CMAKE_CURRENT_LIST_DIR}/LeewayQemu.cmake)
 
 function(elf_sizes elf out_var)
@@ -41,38 +41,39 @@ list(GET st 0 st_text)
 list(GET st 1 st_data)
 list(GET st 2 st_bss)
 
-execute_process(COMMAND ${NM} -S --size-sort -C ${FIRMWARE} OUTPUT_VARIABLE syms)
-file(GLOB su_files "${OBJ_DIR}/*.su")
-set(su_text "")
-foreach(f IN LISTS su_files)
-  file(READ ${f} t)
-  string(APPEND su_text "${t}")
-endforeach()
-
 leeway_run_qemu(ELF ${STEP_ONLY} RESULT rc OUTPUT run)
 if(NOT rc EQUAL 0 OR NOT run MATCHES "stack high-water of the 10 Hz step: ([0-9]+) bytes")
   message(FATAL_ERROR "the step-only firmware did not run cleanly in QEMU:\n${run}")
 endif()
 set(high_water "${CMAKE_MATCH_1}")
 
-set(md "| Cortex-M4F, -Os | text [B] | data [B] | bss [B] | own stack frame [B] |\n")
-string(APPEND md "|---|---:|---:|---:|---:|\n")
-string(APPEND md "| HIL firmware ELF (autopilot step + simulated aircraft on the chip; startup, newlib-nano, libm; the 16 KB stack region not counted) | ${fw_text} | ${fw_data} | ${fw_bss} | |\n")
-string(APPEND md "| self-test ELF (all layers' checks) | ${st_text} | ${st_data} | ${st_bss} | |\n")
-string(APPEND md "| step-only ELF (a loop calling only the complete 10 Hz step) | ${so_text} | | ${so_bss} | |\n")
-string(APPEND md "| **the complete 10 Hz step** (step-only ELF minus the same program without the step: its code and libm) | **${step_text}** | | | |\n")
-string(REPLACE "\n" ";" sym_lines "${syms}")
-foreach(line IN LISTS sym_lines)
-  if(line MATCHES "^[0-9a-f]+ ([0-9a-f]+) [Tt] (leeway_step_[A-Za-z0-9_]+)")
-    math(EXPR bytes "0x${CMAKE_MATCH_1}")
-    set(fn "${CMAKE_MATCH_2}")
-    set(frame "")
-    if(su_text MATCHES "${fn}\\([^\t]*\t([0-9]+)\t")
-      set(frame "${CMAKE_MATCH_1}")
-    endif()
-    string(APPEND md "| `${fn}` (code of the function, inlined callees included) | ${bytes} | | | ${frame} |\n")
+set(md "| Cortex-M4F, -Os | text [B] | data [B] | bss [B] |\n")
+string(APPEND md "|---|---:|---:|---:|\n")
+string(APPEND md "| HIL firmware ELF (autopilot step + simulated aircraft on the chip; startup, newlib-nano, libm; the 16 KB stack region not counted) | ${fw_text} | ${fw_data} | ${fw_bss} |\n")
+string(APPEND md "| self-test ELF (all layers' checks) | ${st_text} | ${st_data} | ${st_bss} |\n")
+string(APPEND md "| step-only ELF (a loop calling only the complete 10 Hz step) | ${so_text} | | ${so_bss} |\n")
+string(APPEND md "| **the complete 10 Hz step** (step-only ELF minus the same program without the step: its code and libm) | **${step_text}** | | |\n")
+# Per block: an ELF calling only that block (examples/mcu/block_size.cpp) minus the baseline.
+foreach(entry IN LISTS BLOCKS)
+  if(NOT entry MATCHES "^([a-z_]+)=(.+)$")
+    message(FATAL_ERROR "bad BLOCKS entry '${entry}'")
+  endif()
+  set(block "${CMAKE_MATCH_1}")
+  elf_sizes(${CMAKE_MATCH_2} blk)
+  list(GET blk 0 blk_text)
+  list(GET blk 2 blk_bss)
+  math(EXPR blk_code "${blk_text} - ${bl_text}")
+  string(APPEND md "| block `${block}` alone (its ELF minus the baseline: code, Eigen and the libm it pulls in) | ${blk_code} | | ${blk_bss} |\n")
+endforeach()
+# -fstack-usage: the own frame of the step's entry function (the blocks inlined into it).
+file(GLOB su_files "${OBJ_DIR}/*.su")
+set(frame "?")
+foreach(f IN LISTS su_files)
+  file(READ ${f} t)
+  if(t MATCHES "leeway_step_10hz[^\t]*\t([0-9]+)\t")
+    set(frame "${CMAKE_MATCH_1}")
   endif()
 endforeach()
-string(APPEND md "\nStack high-water mark of the complete 10 Hz step (step-only ELF, painted stack, 1200 steps), measured in QEMU: ${high_water} bytes.\n")
+string(APPEND md "\nStack of the complete 10 Hz step: high-water mark ${high_water} bytes (step-only ELF, painted stack, 1200 steps, measured in QEMU: the whole call tree, libm included); own frame of its entry function `leeway_step_10hz` ${frame} bytes (-fstack-usage, the blocks inlined into it).\n")
 file(WRITE ${OUT} "${md}")
 message("${md}\n(written to ${OUT})")

@@ -47,13 +47,27 @@ leeway_mcu_executable(leeway_selftest selftest_main.cpp ${selftest_checks})
 leeway_mcu_executable(leeway_firmware firmware.cpp)
 leeway_mcu_executable(leeway_step_only step_only.cpp)
 leeway_mcu_executable(leeway_baseline baseline.cpp)
+# One ELF per block of the step (block_size.cpp, LEEWAY_BLOCK = index + 1), for the per-block rows.
+set(leeway_mcu_blocks triangle wind_ekf tracker gnss_only position_filter npfg holds)
+set(leeway_mcu_block_elfs "")
+list(LENGTH leeway_mcu_blocks leeway_mcu_block_count)
+math(EXPR leeway_mcu_block_last "${leeway_mcu_block_count} - 1")
+foreach(i RANGE ${leeway_mcu_block_last})
+  list(GET leeway_mcu_blocks ${i} block)
+  math(EXPR id "${i} + 1")
+  leeway_mcu_executable(leeway_block_${block} block_size.cpp)
+  target_compile_definitions(leeway_block_${block} PRIVATE LEEWAY_BLOCK=${id})
+  list(APPEND leeway_mcu_block_elfs "${block}=$<TARGET_FILE:leeway_block_${block}>")
+endforeach()
 
 find_program(LEEWAY_QEMU qemu-system-arm)
 find_program(LEEWAY_TIMEOUT timeout)
 if(NOT LEEWAY_QEMU OR NOT LEEWAY_TIMEOUT)
   message(FATAL_ERROR "the mcu build runs its programs in qemu-system-arm under timeout: install qemu-system-arm")
 endif()
-foreach(prog leeway_selftest leeway_firmware leeway_step_only)
+foreach(prog leeway_selftest leeway_firmware leeway_step_only leeway_block_wind_ekf leeway_block_tracker
+             leeway_block_gnss_only leeway_block_position_filter leeway_block_npfg leeway_block_holds
+             leeway_block_triangle)
   add_test(NAME "mcu: ${prog} in qemu"
     COMMAND ${CMAKE_COMMAND} -DTIMEOUT=${LEEWAY_TIMEOUT} -DQEMU=${LEEWAY_QEMU} -DELF=$<TARGET_FILE:${prog}>
             -P ${PROJECT_SOURCE_DIR}/cmake/LeewayRunMcuTest.cmake)
@@ -65,11 +79,14 @@ add_custom_target(mcu_report
   COMMAND ${CMAKE_COMMAND}
     -DFIRMWARE=$<TARGET_FILE:leeway_firmware> -DSELFTEST=$<TARGET_FILE:leeway_selftest>
     -DSTEP_ONLY=$<TARGET_FILE:leeway_step_only> -DBASELINE=$<TARGET_FILE:leeway_baseline>
+    "-DBLOCKS=${leeway_mcu_block_elfs}"
     -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM} -DTIMEOUT=${LEEWAY_TIMEOUT} -DQEMU=${LEEWAY_QEMU}
-    -DOBJ_DIR=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/leeway_firmware.dir
+    -DOBJ_DIR=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/leeway_step_only.dir
     -DOUT=${PROJECT_BINARY_DIR}/mcu_report.md
     -P ${PROJECT_SOURCE_DIR}/cmake/LeewayMcuReport.cmake
   DEPENDS leeway_firmware leeway_selftest leeway_step_only leeway_baseline
+          leeway_block_triangle leeway_block_wind_ekf leeway_block_tracker leeway_block_gnss_only
+          leeway_block_position_filter leeway_block_npfg leeway_block_holds
   USES_TERMINAL
   VERBATIM)
 

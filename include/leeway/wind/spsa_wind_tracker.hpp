@@ -328,7 +328,7 @@ class SpsaWindTracker {
     // heading bias +-15 deg.
     op.lower << -w, -w, mode_airspeed_ ? -Scalar(0.3) * v0 : Scalar(5) - v0, -Scalar(0.26) * v0;
     op.upper << w, w, mode_airspeed_ ? Scalar(0.3) * v0 : Scalar(40) - v0, Scalar(0.26) * v0;
-    optimizer_ = Optimizer(op);
+    optimizer_.configure(op);  // in place: a temporary Optimizer costs 0.8 KB of stack
     Vector<Scalar, 4> z = to_z(x_);
     z = z.cwiseMax(op.lower).cwiseMin(op.upper);
     x_ = from_z(z);

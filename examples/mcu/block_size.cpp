@@ -1,0 +1,158 @@
+// One block of the 10 Hz step alone, for the per-block rows of the size table: built once per
+// block with LEEWAY_BLOCK set (see CMakeLists.txt), each ELF is baseline.cpp plus a loop that
+// calls only that block on the synthetic readings. Its text minus the baseline's is the block's
+// code with the libm and Eigen code it pulls in (libm shared between blocks counts in each row,
+// so the rows add up to more than the complete step). Each program checks a property of its
+// block's result so that the compiler cannot drop the call and a broken build fails in QEMU.
+#include <cmath>
+
+#include "board.hpp"
+#include "leeway/autopilot/position_filter.hpp"
+#include "leeway/control/airspeed_hold.hpp"
+#include "leeway/control/altitude_hold.hpp"
+#include "leeway/control/heading_hold.hpp"
+#include "leeway/guidance/npfg.hpp"
+#include "leeway/guidance/path.hpp"
+#include "leeway/wind/gnss_wind_estimator.hpp"
+#include "leeway/wind/spsa_wind_tracker.hpp"
+#include "leeway/wind/wind_ekf.hpp"
+#include "leeway/wind/wind_triangle.hpp"
+#include "selftest.hpp"
+#include "synthetic_flight.hpp"
+
+#ifndef LEEWAY_BLOCK
+#error "define LEEWAY_BLOCK (1 triangle, 2 WindEkf, 3 tracker, 4 GNSS-only, 5 position filter, 6 NPFG, 7 holds)"
+#endif
+
+namespace {
+using S = float;
+using namespace leeway;
+
+// The block under measurement: one call per 10 Hz step; returns ok steps and leaves a result
+// whose error against the synthetic truth the caller checks.
+struct Block {
+#if LEEWAY_BLOCK == 1
+  static constexpr const char* name = "3-D wind triangle";
+  Vector3<S> wind = Vector3<S>::Zero();
+  bool step(const AutopilotReadings<S>& in) {
+    AirData<S> air;
+    air.true_airspeed = in.airspeed;
+    return wind_from_air_data(in.gnss_velocity, in.attitude, Vector3<S>(Vector3<S>::Zero()),
+                              Vector3<S>(Vector3<S>::Zero()), air, wind) == Status::ok;
+  }
+  Vector2<S> result() const { return wind.head<2>(); }
+#elif LEEWAY_BLOCK == 2
+  static constexpr const char* name = "WindEkf";
+  WindEkf<S> ekf;
+  bool step(const AutopilotReadings<S>& in) {
+    if (ekf.initialized()) (void)ekf.predict(S(0.1f));
+    const Quaternion<S> q = quat_from_euler(in.attitude);
+    const bool ok = ekf.fuse_airspeed(in.gnss_velocity, q, in.airspeed) == Status::ok;
+    (void)ekf.fuse_sideslip(in.gnss_velocity, q);
+    return ok;
+  }
+  Vector2<S> result() const { return ekf.wind(); }
+#elif LEEWAY_BLOCK == 3
+  static constexpr const char* name = "SPSA wind tracker (engineered)";
+  SpsaWindTracker<S> tracker;
+  TrackerOutput<S> out;
+  bool step(const AutopilotReadings<S>& in) {
+    TrackerReadings<S> r;
+    r.attitude = in.attitude;
+    r.attitude_valid = in.attitude_valid;
+    r.position = in.gnss_position;
+    r.gnss_velocity = in.gnss_velocity;
+    r.gnss_valid = in.gnss_valid;
+    r.gnss_fresh = in.gnss_fresh;
+    r.airspeed = in.airspeed;
+    r.airspeed_valid = in.airspeed_valid;
+    return tracker.step(r, S(0.1f), out) == Status::ok;
+  }
+  Vector2<S> result() const { return out.wind.head<2>(); }
+#elif LEEWAY_BLOCK == 4
+  static constexpr const char* name = "GNSS-only wind estimator";
+  GnssWindEstimator<S> est;
+  Vector2<S> wind = Vector2<S>::Zero();
+  bool step(const AutopilotReadings<S>& in) {
+    if (est.initialized()) (void)est.predict(S(0.1f));
+    (void)est.update(Vector2<S>(in.gnss_velocity.head<2>()), in.attitude.yaw);
+    S airspeed = S(0);
+    return est.estimate(wind, airspeed) == Status::ok;  // ok once the orbit made it observable
+  }
+  Vector2<S> result() const { return wind; }
+#elif LEEWAY_BLOCK == 5
+  static constexpr const char* name = "position filter";
+  PositionFilter<S> filter;
+  Vector2<S> first{Vector2<S>::Zero()};
+  Vector2<S> error{Vector2<S>::Zero()};
+  bool step(const AutopilotReadings<S>& in) {
+    const Vector2<S> p = in.gnss_position.head<2>();
+    const Vector2<S> v = in.gnss_velocity.head<2>();
+    if (!filter.initialized()) return filter.init(p) == Status::ok;
+    (void)filter.set_model_velocity(v);
+    const bool ok = filter.predict(S(0.1f)) == Status::ok;
+    if (in.gnss_fresh) (void)filter.update_gnss(p, v);
+    error = filter.position() - p;
+    return ok;
+  }
+  // The filter's position error, offset by the wind so that the caller's check applies.
+  Vector2<S> result() const { return error + mcu::SyntheticFlight().wind(); }
+#elif LEEWAY_BLOCK == 6
+  static constexpr const char* name = "NPFG (line)";
+  Npfg<S> npfg;
+  LinePath<S> line{Vector2<S>(S(-1000), S(0)), Vector2<S>(S(1000), S(0))};
+  NpfgOutput<S> out;
+  bool step(const AutopilotReadings<S>& in) {
+    return npfg.update_line(Vector2<S>(in.gnss_position.head<2>()), Vector2<S>(in.gnss_velocity.head<2>()),
+                            in.attitude.yaw, in.airspeed, line, Vector2<S>(S(3), S(-2)), true, out) == Status::ok;
+  }
+  // A unit air direction and a roll within the limit map to the wind for the caller's check.
+  Vector2<S> result() const {
+    const bool sane = std::abs(out.heading.air_direction.norm() - S(1)) < S(1e-4f) &&
+                      std::abs(out.roll_setpoint) <= npfg.params().roll_limit;
+    return sane ? mcu::SyntheticFlight().wind() : Vector2<S>(S(100), S(100));
+  }
+#elif LEEWAY_BLOCK == 7
+  static constexpr const char* name = "heading, altitude and airspeed holds";
+  HeadingHold<S> heading;
+  AltitudeHold<S> altitude;
+  AirspeedHold<S> airspeed;
+  S roll{0};
+  AltitudeHoldOutput<S> alt_out;
+  AirspeedHoldOutput<S> spd_out;
+  bool step(const AutopilotReadings<S>& in) {
+    const bool a = heading.update(S(0.5f), in.attitude.yaw, in.airspeed, S(0), S(0.1f), roll) == Status::ok;
+    const bool b = altitude.update(S(100), in.baro_altitude, S(0), S(0), alt_out) == Status::ok;
+    const bool c = airspeed.update(S(16), in.airspeed, S(0.1f), spd_out) == Status::ok;
+    return a && b && c;
+  }
+  Vector2<S> result() const {
+    const bool sane = std::isfinite(roll) && std::isfinite(alt_out.climb_rate_air) && std::isfinite(spd_out.throttle);
+    return sane ? mcu::SyntheticFlight().wind() : Vector2<S>(S(100), S(100));
+  }
+#else
+#error "unknown LEEWAY_BLOCK"
+#endif
+};
+
+Block g_block;
+}  // namespace
+
+extern "C" int app_main() {
+  mcu::write("leeway block-size firmware: ");
+  mcu::write(Block::name);
+  mcu::write("\n");
+  mcu::SyntheticFlight flight;
+  int ok_steps = 0;
+  for (int k = 0; k < 600; ++k) ok_steps += g_block.step(flight.next()) ? 1 : 0;
+  const float err = (g_block.result() - flight.wind()).norm();
+  char buf[16];
+  mcu::write("ok steps: ");
+  mcu::write(selftest::format_int(buf, ok_steps));
+  mcu::write(", error [m/s]: ");
+  mcu::write(selftest::format_float(buf, err));
+  mcu::write("\n");
+  const bool pass = ok_steps >= 500 && err < 1.0f;
+  mcu::write(pass ? "1 passed, 0 failed\n" : "0 passed, 1 failed\n");
+  return pass ? 0 : 1;
+}
