@@ -198,6 +198,8 @@ void density(Input& in) {
   // Thinner air than sea level: TAS >= EAS (and denser: TAS <= EAS), up to a few roundings.
   if (r <= Isa<S>::rho0) LEEWAY_FUZZ_CHECK(tas >= eas * (S(1) - S(4) * eps));
   if (r >= Isa<S>::rho0) LEEWAY_FUZZ_CHECK(tas <= eas * (S(1) + S(4) * eps));
+  // Back to EAS (away from the overflow edge, where the inverse may round past the largest value).
+  if (!(eas <= std::numeric_limits<S>::max() / S(4))) return;
   S back = S(-1);
   const Status es = equivalent_from_true_airspeed(tas, r, back);
   LEEWAY_FUZZ_CHECK(es == Status::ok);

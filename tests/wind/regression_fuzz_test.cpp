@@ -1,12 +1,15 @@
-// Regression tests for the findings of fuzz_wind_triangle (the tracker's are in
-// regression_fuzz_tracker_test.cpp): finite inputs so large that a result overflowed were
-// accepted with a non-finite output. Each is now rejected (rejected_out_of_range) with the
-// output untouched, and an ordinary input right after still gives its known answer.
+// Regression tests for the findings of fuzz_wind_triangle and fuzz_wind_ekf (the tracker's are
+// in regression_fuzz_tracker_test.cpp). Triangle: finite inputs so large that a result
+// overflowed were accepted with a non-finite output; each is now rejected
+// (rejected_out_of_range) with the output untouched, and an ordinary input right after still
+// gives its known answer. WindEkf: a scale re-initialization that could fail after the update.
 #include <limits>
+#include <type_traits>
 
 #include <catch2/catch.hpp>
 
 #include "leeway/wind/air_density.hpp"
+#include "leeway/wind/wind_ekf.hpp"
 #include "leeway/wind/wind_triangle.hpp"
 #include "support/no_alloc.hpp"
 
@@ -94,4 +97,48 @@ TEMPLATE_TEST_CASE("fuzz_wind_triangle: EAS <-> TAS that overflows is rejected",
   CHECK(tas == Approx(40.0));
   REQUIRE(equivalent_from_true_airspeed(S(40), Isa<S>::rho0 / S(4), eas) == Status::ok);
   CHECK(eas == Approx(20.0));
+}
+
+TEMPLATE_TEST_CASE("fuzz_wind_ekf: the scale re-initialization after a near-singular update succeeds",
+                   "[wind][ekf][fuzz]", float, double) {
+  using S = TestType;
+  // Found by fuzz_wind_ekf (float): with an airspeed variance of 2^-133 (subnormal) the Joseph
+  // update left a wind block of correlation 1.00009; the airspeed update that then pushed the
+  // scale below scale_min re-initialized it through init(), which refused that block, so
+  // fuse_airspeed returned rejected_out_of_range with the update applied. The calls of the
+  // finding, exactly (hexadecimal literals).
+  typename WindEkf<S>::Params p;
+  p.airspeed_variance = S(0x1p-133f);
+  p.airspeed_gate = S(0x1.0100cp+27f);
+  WindEkf<S> ekf;
+  REQUIRE(ekf.set_params(p) == Status::ok);
+  const Vector3<S> vg1(S(-0x1.7e8p+3f), S(-0x1.8d788p+4f), S(0x1.68p+3f));
+  const Quaternion<S> q2(S(0x1.829p-2f), S(0x1.98p-1f), S(-0x1.98p-2f), S(0x1.601p-2f));
+  const Vector3<S> vg3(S(0x1.ep-3f), S(0x1.7e8p+4f), S(-0x1.7e8p+3f));
+  const Quaternion<S> q3(S(-0x1.6p-2f), S(-0x1p-7f), S(0), S(-0x1.98p-2f));
+  const auto fuse = [&](const Vector3<S>& vg, const Quaternion<S>& q, S tas) {
+    const Vector3<S> x = ekf.state();
+    const Eigen::Matrix<S, 3, 3> cov = ekf.covariance();
+    Status st = Status::ok;
+    REQUIRE_NO_ALLOCATION({ st = ekf.fuse_airspeed(vg, q, tas); });
+    // The contract: ok, or nothing changed.
+    if (st != Status::ok) {
+      CHECK(ekf.state() == x);
+      CHECK(ekf.covariance() == cov);
+    }
+    CHECK(ekf.scale() >= p.scale_min);
+    CHECK(ekf.scale() <= p.scale_max);
+    return st;
+  };
+  CHECK(fuse(vg1, Quaternion<S>::Identity(), S(15)) == Status::ok);  // initializes
+  CHECK(fuse(vg1, q2, S(15)) == Status::ok);
+  REQUIRE(ekf.predict(S(0.1f)) == Status::ok);
+  (void)fuse(vg3, q3, S(0));
+  (void)ekf.fuse_sideslip(vg3, q3, S(0x1.cccccep-4f));
+  const Status last = fuse(vg3, q3, S(0));
+  // In float this update drives the scale below 0.5: the re-initialization to k = 1 succeeds.
+  if (std::is_same<S, float>::value) {
+    CHECK(last == Status::ok);
+    CHECK(ekf.scale() == S(1));
+  }
 }

@@ -84,3 +84,37 @@ TEMPLATE_TEST_CASE("fuzz_spsa_wind_tracker: readings beyond the physical range a
     }
   }
 }
+
+TEMPLATE_TEST_CASE("fuzz_spsa_wind_tracker: engineered parameters within their physical ranges",
+                   "[wind][tracker][fuzz]", float, double) {
+  using S = TestType;
+  // Found by fuzz_spsa_wind_tracker: a nominal airspeed of 6.7e-198 m/s and a prior sd of
+  // 2.9e-306 were valid; z / V0 and the prior term overflowed and step() returned
+  // rejected_non_finite after its window had changed.
+  using Tracker = SpsaWindTracker<S>;
+  typename Tracker::Params p;
+  CHECK(p.valid());
+  Tracker t;
+  for (int i = 0; i < 7; ++i) {
+    typename Tracker::Params q = p;
+    auto& e = q.engineered;
+    switch (i) {
+      case 0: e.nominal_airspeed = S(0.99f); break;  // below 1 m/s
+      case 1: e.nominal_airspeed = S(301); break;
+      case 2: e.max_wind = S(301); break;
+      case 3: e.scale_sigma = S(0.9e-3f); break;
+      case 4: e.bias_sigma = S(0.9e-3f); break;
+      case 5: e.airspeed_sigma = S(0.9e-2f); break;
+      default: e.nominal_airspeed = S(6.7e-198L); break;  // the finding (0 in float: also refused)
+    }
+    CHECK_FALSE(q.valid());
+    CHECK(t.set_params(q) == Status::invalid_params);
+  }
+  // The edges of the ranges are valid.
+  p.engineered.nominal_airspeed = S(300);
+  p.engineered.max_wind = S(300);
+  p.engineered.scale_sigma = p.engineered.bias_sigma = S(1e-3f);
+  p.engineered.airspeed_sigma = S(1e-2f);
+  CHECK(p.valid());
+  CHECK(t.set_params(p) == Status::ok);
+}

@@ -139,7 +139,15 @@ class SpsaWindTracker {
              gain > Scalar(0) && perturbation > Scalar(0) && scale_sigma > Scalar(0) && bias_sigma > Scalar(0) &&
              airspeed_sigma > Scalar(0) && nominal_airspeed > Scalar(0) && max_wind > Scalar(0) &&
              vertical_time_constant > Scalar(0) && memory_time_constant > Scalar(0) && publish_time_constant > Scalar(0) &&
-             pitot_fault_scale > Scalar(0) && pitot_fault_scale < Scalar(0.3);
+             pitot_fault_scale > Scalar(0) && pitot_fault_scale < Scalar(0.3) && physical();
+    }
+    /// Physical ranges that keep the loss and the parameter map finite for readings in step()'s
+    /// range (found by fuzz_spsa_wind_tracker: a nominal airspeed of 1e-198 m/s overflowed
+    /// z / V0, a prior sd of 1e-306 the prior term): nominal airspeed 1-300 m/s, wind bound at
+    /// most 300 m/s, prior sds at least 1e-3 (scale, rad) and 1e-2 m/s.
+    bool physical() const noexcept {
+      return nominal_airspeed >= Scalar(1) && nominal_airspeed <= Scalar(300) && max_wind <= Scalar(300) &&
+             scale_sigma >= Scalar(1e-3f) && bias_sigma >= Scalar(1e-3f) && airspeed_sigma >= Scalar(1e-2f);
     }
   };
 

@@ -303,6 +303,11 @@ class WindEkf {
     p.row(2).setZero();
     p.col(2).setZero();
     p(2, 2) = params_.initial_scale_variance;
+    // A near-singular wind block (a tiny airspeed variance) can round to a correlation a hair
+    // above 1, which init() refuses: the update would stay applied under a rejection (found by
+    // fuzz_wind_ekf). Held to the Cauchy-Schwarz bound, the re-initialization always succeeds.
+    const Scalar bound = std::sqrt(p(0, 0) * p(1, 1));
+    p(0, 1) = p(1, 0) = clamp(p(0, 1), -bound, bound);
     const State x(ekf_.state()(0), ekf_.state()(1), Scalar(1));
     return ekf_.init(x, p);
   }
