@@ -129,3 +129,47 @@ TEMPLATE_TEST_CASE("autopilot step: readings outside the physical range are reje
   CHECK(ap.step(in, S(0.1), out) == Status::ok);
   CHECK(all_finite(out.wind, out.position, out.roll));
 }
+
+TEMPLATE_TEST_CASE("Autopilot rejects an implausible valid airspeed and a broken mission (bad-input table)", "[autopilot]",
+                   float, double) {
+  // Found by the bad-input table (tests/robustness): a "valid" airspeed of -5 m/s was flown as
+  // no airspeed, one of 200 m/s dead-reckoned the position 18 m in a step; a mission with a NaN
+  // point or a zero-length line was accepted and then failed in every step's guidance.
+  using S = TestType;
+  Autopilot<S, 8> ap;
+  REQUIRE(ap.set_mission(one_line<S>()) == Status::ok);
+  AutopilotReadings<S> in;
+  in.attitude_valid = in.gnss_valid = in.gnss_fresh = in.airspeed_valid = true;
+  in.airspeed = S(16);
+  in.gnss_velocity << S(16), S(0), S(0);
+  AutopilotOutput<S> out;
+  REQUIRE(ap.step(in, S(0.1), out) == Status::ok);
+  for (S bad_airspeed : {S(-5), S(200), S(100.5f)}) {
+    AutopilotReadings<S> bad = in;
+    bad.airspeed = bad_airspeed;
+    CHECK(ap.step(bad, S(0.1), out) == Status::rejected_out_of_range);
+    bad.airspeed_valid = false;  // the same number from a sensor flagged invalid is ignored
+    CHECK(ap.step(bad, S(0.1), out) == Status::ok);
+  }
+  // Up to max_airspeed (100 m/s) is accepted.
+  AutopilotReadings<S> fast = in;
+  fast.airspeed = S(100);
+  CHECK(ap.step(fast, S(0.1), out) == Status::ok);
+
+  typename Autopilot<S, 8>::Plan plan = one_line<S>();
+  plan.segments[0].line.a(0) = std::numeric_limits<S>::quiet_NaN();
+  CHECK(ap.set_mission(plan) == Status::rejected_non_finite);
+  plan = one_line<S>();
+  plan.segments[0].line.b = plan.segments[0].line.a;
+  CHECK(ap.set_mission(plan) == Status::degenerate_geometry);
+  plan.count = 0;
+  CHECK(ap.set_mission(plan) == Status::degenerate_geometry);
+  plan.count = 9;  // more than the capacity of 8
+  CHECK(ap.set_mission(plan) == Status::degenerate_geometry);
+  // The mission in force is still the good one: the next step flies it.
+  CHECK(ap.step(in, S(0.1), out) == Status::ok);
+  CHECK(out.guidance_status == Status::ok);
+  typename Autopilot<S, 8>::Params p;
+  p.max_airspeed = p.min_airspeed;
+  CHECK(ap.set_params(p) == Status::invalid_params);
+}

@@ -497,9 +497,11 @@ RowResult ap_set_mission_row() {
       .observe([](const O& o) { return ap_state(o); })
       .bad(c_nolegs, [](A& a) { a.plan.count = 0; })
       .bad(c_samewp, [](A& a) { a.plan.segments[0].line.b = a.plan.segments[0].line.a; })
-      .bad(c_nan, [](A& a) { a.plan.segments[1].line.a(0) = std::numeric_limits<S>::quiet_NaN(); })
-      .bad(c_pinf, [](A& a) { a.plan.segments[1].line.a(0) = std::numeric_limits<S>::infinity(); })
-      .bad(c_ninf, [](A& a) { a.plan.segments[1].line.a(0) = -std::numeric_limits<S>::infinity(); })
+      // Segment 2 is a line (segment 1 an arc, whose unused line fields change nothing): a bad
+      // point in a segment that is not yet active must be caught when the mission is set.
+      .bad(c_nan, [](A& a) { a.plan.segments[2].line.a(0) = std::numeric_limits<S>::quiet_NaN(); })
+      .bad(c_pinf, [](A& a) { a.plan.segments[2].line.a(0) = std::numeric_limits<S>::infinity(); })
+      .bad(c_ninf, [](A& a) { a.plan.segments[2].line.a(0) = -std::numeric_limits<S>::infinity(); })
       .run();
 }
 

@@ -285,3 +285,22 @@ TEMPLATE_TEST_CASE("sensors reject bad input and bad params with nothing changed
   p.faults.gnss_outage_end = S(-1);
   CHECK(sens.configure(p) == Status::invalid_params);
 }
+
+TEMPLATE_TEST_CASE("Sensors reject a negative true airspeed with nothing changed (bad-input table)", "[sim][sensors]", float,
+                   double) {
+  using S = TestType;
+  leeway::sim::Sensors<S> a, b;
+  leeway::sim::AircraftState<S> truth;
+  truth.airspeed = S(16);
+  truth.ground_velocity << S(16), S(0), S(0);
+  REQUIRE(a.update(0, truth) == leeway::Status::ok);
+  REQUIRE(b.update(0, truth) == leeway::Status::ok);
+  leeway::sim::AircraftState<S> bad = truth;
+  bad.airspeed = S(-5);
+  CHECK(a.update(100000, bad) == leeway::Status::rejected_out_of_range);
+  // Nothing changed: the next good update gives what the untouched twin gives.
+  REQUIRE(a.update(200000, truth) == leeway::Status::ok);
+  REQUIRE(b.update(200000, truth) == leeway::Status::ok);
+  CHECK(a.readings().airspeed.true_airspeed == b.readings().airspeed.true_airspeed);
+  CHECK(a.readings().gnss.position == b.readings().gnss.position);
+}

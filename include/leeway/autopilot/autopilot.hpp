@@ -154,6 +154,9 @@ class Autopilot {
     Scalar altitude{100};             ///< mission altitude, up [m]
     Scalar triangle_time_constant{10};  ///< low-pass of the triangle wind source [s]
     Scalar min_airspeed{5};           ///< airspeed below this is not trusted for wind [m/s]
+    /// A valid airspeed reading above this (or below 0) is rejected_out_of_range [m/s]; 100 as
+    /// the WindEkf's airspeed_max and the tracker's max_airspeed.
+    Scalar max_airspeed{100};
     Scalar max_dt{Scalar(0.5)};       ///< longest accepted step [s]
     typename L1Guidance<Scalar>::Params l1{};
     typename VectorFieldGuidance<Scalar>::Params vector_field{};
@@ -166,8 +169,9 @@ class Autopilot {
     typename WindEkf<Scalar>::Params wind_ekf{};
     typename GnssWindEstimator<Scalar>::Params gnss_only{};
     bool valid() const noexcept {
-      return all_finite(cruise_airspeed, altitude, triangle_time_constant, min_airspeed, max_dt) &&
+      return all_finite(cruise_airspeed, altitude, triangle_time_constant, min_airspeed, max_airspeed, max_dt) &&
              cruise_airspeed > Scalar(0) && triangle_time_constant > Scalar(0) && min_airspeed >= Scalar(0) &&
+             max_airspeed > min_airspeed && max_airspeed <= Scalar(300) &&
              max_dt > Scalar(0) && l1.valid() && vector_field.valid() && npfg_params().valid() && heading.valid() && roll.valid() &&
              altitude_hold.valid() && position.valid() && tracker.valid() && wind_ekf.valid() && gnss_only.valid();
     }
@@ -202,8 +206,18 @@ class Autopilot {
   const Params& params() const noexcept { return params_; }
 
   /// Loads a mission (degenerate_geometry for an empty one) and restarts at its first segment.
+  /// Sets the mission (the active segment becomes the first). Rejected, mission unchanged:
+  /// degenerate_geometry for no segments (or more than MaxSegments) or a segment of zero length,
+  /// rejected_non_finite for
+  /// a segment with a non-finite point or length.
   [[nodiscard]] Status set_mission(const Plan& plan) noexcept {
-    if (plan.count <= 0) return Status::degenerate_geometry;
+    if (plan.count <= 0 || plan.count > MaxSegments) return Status::degenerate_geometry;
+    for (int i = 0; i < plan.count; ++i) {
+      const SurveySegment<Scalar>& sg = plan.segments[i];
+      const Scalar length = sg.length();
+      if (!all_finite(sg.start(), sg.end(), length)) return Status::rejected_non_finite;
+      if (!(length > Scalar(0))) return Status::degenerate_geometry;
+    }
     plan_ = plan;
     airspeed_command_ = params_.cruise_airspeed;
     segment_ = 0;
@@ -238,6 +252,10 @@ class Autopilot {
           in.oracle_wind.cwiseAbs().maxCoeff() <= max_speed &&
           (!(in.gnss_valid && in.gnss_fresh) || (in.gnss_age >= Scalar(0) && in.gnss_age <= Scalar(10))) &&
           in.body_rates.cwiseAbs().maxCoeff() <= Scalar(20)))
+      return Status::rejected_out_of_range;
+    // A reading flagged valid must be one an aircraft can show (a negative or a 200 m/s
+    // "valid" airspeed would be flown as no airspeed, or dead-reckoned with).
+    if (in.airspeed_valid && !(in.airspeed >= Scalar(0) && in.airspeed <= params_.max_airspeed))
       return Status::rejected_out_of_range;
 
     const bool have_airspeed = in.airspeed_valid && in.airspeed > params_.min_airspeed;

@@ -243,11 +243,15 @@ class Sensors {
   }
 
   /// Samples every sensor that is due at time t [us] from the true state. Rejects a time
-  /// before the previous update and a non-finite truth, with nothing changed.
+  /// before the previous update (rejected_bad_dt), a non-finite truth (rejected_non_finite) and
+  /// a negative true airspeed (rejected_out_of_range), with nothing changed.
   [[nodiscard]] Status update(TimeUs t, const AircraftState<Scalar>& truth) noexcept {
     if (!all_finite(truth.position, truth.ground_velocity, truth.airspeed, truth.body_rates, truth.attitude.roll,
                     truth.attitude.pitch, truth.attitude.yaw))
       return Status::rejected_non_finite;
+    // A true airspeed is a magnitude: a negative one is no aircraft state (found by the
+    // bad-input table; the Pitot reading used to be clamped to 0 silently).
+    if (!(truth.airspeed >= Scalar(0))) return Status::rejected_out_of_range;
     if (t < last_update_) return Status::rejected_bad_dt;
     last_update_ = t;
     const Faults& f = params_.faults;
