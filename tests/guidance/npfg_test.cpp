@@ -212,23 +212,22 @@ TEMPLATE_TEST_CASE("NPFG update accepts inputs up to kInputLimit and names the c
   CHECK(npfg.update(pp, V(S(15), S(0)), S(0), std::numeric_limits<S>::infinity(), V(S(3), S(-4)), true, o) ==
         Status::rejected_non_finite);
   CHECK(o.roll_setpoint == S(7));
-  // The parameter ranges that keep the outputs finite.
-  typename leeway::Npfg<S>::Params p;
-  p.period = S(0.005f);
-  CHECK(npfg.set_params(p) == Status::invalid_params);
-  p.period = S(10);
-  p.damping = S(0.005f);
-  CHECK(npfg.set_params(p) == Status::invalid_params);
-  p.damping = S(0.7f);
-  p.roll_time_constant = S(11);
-  CHECK(npfg.set_params(p) == Status::invalid_params);
-  p.roll_time_constant = S(0.5f);
-  p.period_safety_factor = S(11);
-  CHECK(npfg.set_params(p) == Status::invalid_params);
-  p.period_safety_factor = S(1.5f);
-  p.airspeed_buffer = S(101);
-  CHECK(npfg.set_params(p) == Status::invalid_params);
-  p.airspeed_buffer = S(1.5f);
+  // The parameter ranges that keep the outputs finite: one value just outside each, on the
+  // defaults (which are valid).
+  using P = typename leeway::Npfg<S>::Params;
+  struct Outside {
+    S P::*field;
+    S value;
+  };
+  const Outside outside[] = {{&P::period, S(0.005f)},         {&P::damping, S(0.005f)},
+                             {&P::roll_time_constant, S(11)}, {&P::period_safety_factor, S(11)},
+                             {&P::airspeed_buffer, S(101)}};
+  for (const Outside& c : outside) {
+    P bad;
+    bad.*c.field = c.value;
+    CHECK(npfg.set_params(bad) == Status::invalid_params);
+  }
+  const P p;
   CHECK(npfg.set_params(p) == Status::ok);
 }
 
