@@ -223,6 +223,78 @@ TEMPLATE_TEST_CASE("a 20-sigma outlier is gated, the following good measurements
   CHECK(ukf.update(pos, ukf.state()(0) + S(0.1), Gate<S>::sigma(S(5))) == Status::ok);
 }
 
+TEMPLATE_TEST_CASE("Gate::checked_threshold is threshold() for a valid gate and NaN for an invalid one",
+                   "[filter][gating]", float, double) {
+  using S = TestType;
+  const S inf = std::numeric_limits<S>::infinity();
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  using Kind = typename Gate<S>::Kind;
+  const Gate<S> cases[] = {Gate<S>::none(),
+                           Gate<S>::sigma(S(3)),
+                           Gate<S>::sigma(S(1e-20f)),
+                           Gate<S>::chi_square(Confidence::p90),
+                           Gate<S>::chi_square(Confidence::p999),
+                           Gate<S>::sigma(S(0)),
+                           Gate<S>::sigma(S(-1)),
+                           Gate<S>::sigma(inf),
+                           Gate<S>::sigma(nan),
+                           Gate<S>{Kind::chi_square, Confidence::count_, S(3)},
+                           Gate<S>{static_cast<Kind>(7), Confidence::p99, S(3)}};
+  int valid = 0;
+  for (const Gate<S>& g : cases) {
+    for (int dof = 1; dof <= 4; ++dof) {
+      const S t = g.checked_threshold(dof);
+      if (g.valid()) {
+        CHECK(t == g.threshold(dof));  // never NaN: the table and k^2 with 0 < k < inf
+      } else {
+        CHECK(std::isnan(t));
+      }
+    }
+    valid += g.valid() ? 1 : 0;
+  }
+  CHECK(valid == 5);
+  CHECK(Gate<S>::sigma(S(3)).checked_threshold(1) == S(9));
+  CHECK(Gate<S>::none().checked_threshold(2) == inf);
+}
+
+TEMPLATE_TEST_CASE("the random-walk prediction (x unchanged, diagonal in place) equals F P F^T + Q bit for bit",
+                   "[filter][models]", float, double) {
+  using S = TestType;
+  // The same random walk through the general path: a process model without the traits.
+  RandomWalk<S, 3> rw;
+  rw.density = Vector<S, 3>(S(0.3), S(0.01), S(2));
+  auto general = process_model([&](const Vector<S, 3>& x, S dt) { return rw.propagate(x, dt); },
+                               [&](const Vector<S, 3>& x, S dt) { return rw.jacobian(x, dt); },
+                               [&](const Vector<S, 3>& x, S dt) { return rw.noise(x, dt); });
+  typename Ekf<S, 3>::Params prm;
+  prm.bounds.variance_max = Vector<S, 3>(S(25), S(25), S(4));  // the third state hits its cap
+  prm.bounds.variance_min = Vector<S, 3>(S(0), S(1e-3f), S(0));
+  Ekf<S, 3> a, b;
+  REQUIRE(a.set_params(prm) == Status::ok);
+  REQUIRE(b.set_params(prm) == Status::ok);
+  Eigen::Matrix<S, 3, 3> p0;
+  p0 << S(2), S(0.5), S(-0.3), S(0.5), S(1), S(0.2), S(-0.3), S(0.2), S(1.5);
+  const Vector<S, 3> x0(S(1), S(-2), S(0.5));
+  REQUIRE(a.init(x0, p0) == Status::ok);
+  REQUIRE(b.init(x0, p0) == Status::ok);
+  for (int k = 0; k < 40; ++k) {
+    const S dt = S(0.05) * S(1 + k % 3);
+    REQUIRE_NO_ALLOCATION({ REQUIRE(a.predict(rw, dt) == Status::ok); });
+    REQUIRE(b.predict(general, dt) == Status::ok);
+    REQUIRE(a.state() == b.state());
+    REQUIRE(a.covariance() == b.covariance());
+  }
+  CHECK(a.state() == x0);
+  CHECK(a.covariance()(2, 2) == S(4));  // capped on the way
+  // A non-finite noise is rejected by both, nothing changed.
+  RandomWalk<S, 3> bad = rw;
+  bad.density(1) = std::numeric_limits<S>::infinity();
+  const Eigen::Matrix<S, 3, 3> p_before = a.covariance();
+  CHECK(a.predict(bad, S(0.1)) == Status::rejected_non_finite);
+  CHECK(a.covariance() == p_before);
+  CHECK(a.state() == x0);
+}
+
 TEMPLATE_TEST_CASE("rejections leave the state unchanged bit for bit", "[filter][robust]", float, double) {
   using S = TestType;
   const S nan = std::numeric_limits<S>::quiet_NaN();

@@ -55,6 +55,11 @@ class Ekf : public detail::FilterCore<Scalar, Nx> {
     if (!this->initialized_) return Status::not_initialized;
     if (!std::isfinite(dt)) return Status::rejected_non_finite;
     if (!(dt > Scalar(0)) || dt > params_.dt_max) return Status::rejected_bad_dt;
+    if constexpr (detail::has_identity_propagation<Process>::value &&
+                  detail::has_noise_diagonal<Process, StateVector, Scalar>::value) {
+      // x unchanged, P + diag(q): only the diagonal changes.
+      return this->commit_diagonal_prediction(this->p_.diagonal() + StateVector(model.noise_diagonal(this->x_, dt)));
+    }
     const StateVector x = model.propagate(this->x_, dt);
     if constexpr (detail::has_identity_jacobian<Process>::value &&
                   detail::has_noise_diagonal<Process, StateVector, Scalar>::value) {

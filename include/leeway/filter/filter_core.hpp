@@ -227,11 +227,12 @@ class FilterCore {
   Status fuse_scalar(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r, const Gate<Scalar>& gate) noexcept {
     // A gate that fails Gate::valid() (sigma <= 0, NaN or infinite, an unknown level) would
     // silently gate with a threshold nobody chose: rejected before anything is recorded.
-    if (!gate.valid()) return Status::invalid_params;
-    const StateVector b = p_.lazyProduct(h.transpose());
+    const Scalar threshold = gate.checked_threshold(1);
+    if (threshold != threshold) return Status::invalid_params;
+    StateVector b;
+    times_row<0>(b, h);
     const Scalar s = r + h.dot(b);
-    const Scalar threshold = gate.threshold(1);
-    if (!(s > Scalar(0)) || !std::isfinite(s)) {
+    if (!(s > Scalar(0) && s < std::numeric_limits<Scalar>::infinity())) {
       record_scalar(y, s, std::numeric_limits<Scalar>::quiet_NaN(), threshold, Status::numerically_singular);
       return Status::numerically_singular;
     }
@@ -255,6 +256,16 @@ class FilterCore {
     p_ = p;
     record_scalar(y, s, nis, threshold, Status::ok);
     return Status::ok;
+  }
+
+  /// b = P h^T, row by row, unrolled at compile time (inline: an outlined Eigen product here
+  /// costs a call and the register spills around it).
+  template <int I>
+  EIGEN_ALWAYS_INLINE void times_row(StateVector& b, const Eigen::Matrix<Scalar, 1, Nx>& h) const noexcept {
+    if constexpr (I < Nx) {
+      b(I) = p_.row(I).dot(h);
+      times_row<I + 1>(b, h);
+    }
   }
 
   /// P+(i, j) = P(i, j) - k_i b_j - b_i k_j + k_i (s k_j) for i >= j, mirrored; unrolled at
@@ -296,20 +307,41 @@ class FilterCore {
   /// Commits a predicted state whose covariance differs from P only on the diagonal (d): in
   /// place when d is finite and inside the bounds, else through commit_prediction.
   Status commit_diagonal_prediction(const StateVector& x, const StateVector& d) noexcept {
-    if (!all_finite_fast(x, d)) return Status::rejected_non_finite;
+    if (!finite_fast(x)) return Status::rejected_non_finite;
+    const Status st = commit_diagonal_prediction(d);
+    if (st == Status::ok) x_ = x;
+    return st;
+  }
+  /// commit_diagonal_prediction for an unchanged state (x' = x, already finite).
+  Status commit_diagonal_prediction(const StateVector& d) noexcept {
+    if (!finite_fast(d)) return Status::rejected_non_finite;
     if (!bounds_.inside(d)) {
       StateMatrix p = p_;
       p.diagonal() = d;
-      return commit_prediction(x, p, false);
+      return commit_prediction(x_, p, false);
     }
-    x_ = x;
     p_.diagonal() = d;
     return Status::ok;
   }
 
-  /// True when every coefficient of x and p is finite: v * 0 is 0 for a finite v and NaN
-  /// for NaN or +-Inf, so the sum is exactly 0 only then (branch-free, vectorizable).
-  static bool finite_result(const StateVector& x, const StateMatrix& p) noexcept { return all_finite_fast(x, p); }
+  /// True when every coefficient of x and of a symmetric p is finite (p's lower triangle is
+  /// tested: every caller passes an exactly symmetric p). v * 0 is 0 for a finite v and NaN
+  /// for NaN or +-Inf, so the sum is exactly 0 only then (branch-free).
+  static bool finite_result(const StateVector& x, const StateMatrix& p) noexcept {
+    return (x.array() * Scalar(0)).sum() + lower_times_zero<0, 0>(p) == Scalar(0);
+  }
+
+  /// Sum of p(i, j) * 0 over i >= j, unrolled at compile time.
+  template <int I, int J>
+  static EIGEN_ALWAYS_INLINE Scalar lower_times_zero(const StateMatrix& p) noexcept {
+    if constexpr (J >= Nx) {
+      return Scalar(0);
+    } else if constexpr (I >= Nx) {
+      return lower_times_zero<J + 1, J + 1>(p);
+    } else {
+      return p(I, J) * Scalar(0) + lower_times_zero<I + 1, J>(p);
+    }
+  }
 
   StateVector x_ = StateVector::Zero();
   StateMatrix p_ = StateMatrix::Identity();

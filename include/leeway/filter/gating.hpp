@@ -69,6 +69,20 @@ struct Gate {
     return std::numeric_limits<Scalar>::infinity();
   }
 
+  /// threshold(dof) when the gate is valid(), NaN when it is not: both in one switch, for the
+  /// filters' hot path (a valid gate never has a NaN threshold for dof 1 to 4).
+  constexpr Scalar checked_threshold(int dof) const noexcept {
+    switch (kind) {
+      case Kind::none: return std::numeric_limits<Scalar>::infinity();
+      case Kind::chi_square: return chi_square_quantile<Scalar>(dof, confidence);
+      case Kind::sigma:
+        return sigmas > Scalar(0) && sigmas < std::numeric_limits<Scalar>::infinity()
+                   ? sigmas * sigmas
+                   : std::numeric_limits<Scalar>::quiet_NaN();
+    }
+    return std::numeric_limits<Scalar>::quiet_NaN();
+  }
+
   /// True when `nis` passes; NaN never passes, nor does anything against a NaN threshold.
   constexpr bool passes(Scalar nis, int dof) const noexcept { return nis <= threshold(dof); }
 

@@ -6,6 +6,7 @@
 //   Matrix<Nx,Nx>   noise(const Vector<Nx>& x, Scalar dt) const;      // Q, discrete-time
 //   optional: static constexpr bool identity_jacobian = true;        // f = x + ..., F = I
 //   optional: Vector<Nx> noise_diagonal(const Vector<Nx>& x, Scalar dt) const;  // Q is diagonal
+//   optional: static constexpr bool identity_propagation = true;     // f = x (implies F = I)
 // Measurement model M of its own size M::size (1 to 4), so one filter fuses several sizes:
 //   static constexpr int size;
 //   Vector<size>      measure(const Vector<Nx>& x) const;             // h(x)
@@ -47,6 +48,12 @@ struct has_identity_jacobian : std::false_type {};
 template <class P>
 struct has_identity_jacobian<P, std::void_t<decltype(P::identity_jacobian)>>
     : std::bool_constant<P::identity_jacobian> {};
+
+template <class P, class = void>
+struct has_identity_propagation : std::false_type {};
+template <class P>
+struct has_identity_propagation<P, std::void_t<decltype(P::identity_propagation)>>
+    : std::bool_constant<P::identity_propagation> {};
 
 template <class P, class X, class S, class = void>
 struct has_noise_diagonal : std::false_type {};
@@ -125,6 +132,7 @@ inline CallableMeasurement<N, H, J, R> measurement_model(H h, J j, R r) {
 template <class Scalar, int Nx>
 struct RandomWalk {
   static constexpr bool identity_jacobian = true;
+  static constexpr bool identity_propagation = true;
   Vector<Scalar, Nx> density = Vector<Scalar, Nx>::Zero();  ///< q per state [unit^2/s]
 
   Vector<Scalar, Nx> propagate(const Vector<Scalar, Nx>& x, Scalar) const noexcept { return x; }
