@@ -4,10 +4,13 @@
 // wind source; runs the position filter that fuses GNSS with air velocity + published wind;
 // runs the chosen guidance law and the heading and altitude holds; returns roll, climb-rate
 // and airspeed commands, the published wind and diagnostics. Allocation-free, float or double.
+// Which wind sources and guidance laws are compiled in is a template parameter (AutopilotFeatures,
+// default: all), so a firmware links only the blocks it flies.
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "leeway/autopilot/position_filter.hpp"
 #include "leeway/control/altitude_hold.hpp"
@@ -72,6 +75,71 @@ constexpr const char* to_string(WindSource w) noexcept {
   }
   return "unknown";
 }
+
+/// A compile-time set of wind sources (the first argument of AutopilotFeatures).
+template <WindSource... Sources>
+struct WindSourceSet {
+  static_assert(sizeof...(Sources) > 0, "an autopilot needs at least one wind source");
+  /// True when w is in the set.
+  static constexpr bool has(WindSource w) noexcept { return ((w == Sources) || ...); }
+  /// The first source listed.
+  static constexpr WindSource first() noexcept {
+    const WindSource list[] = {Sources...};
+    return list[0];
+  }
+};
+
+/// A compile-time set of guidance laws (the second argument of AutopilotFeatures).
+template <GuidanceLaw... Laws>
+struct GuidanceLawSet {
+  static_assert(sizeof...(Laws) > 0, "an autopilot needs at least one guidance law");
+  /// True when g is in the set.
+  static constexpr bool has(GuidanceLaw g) noexcept { return ((g == Laws) || ...); }
+  /// The first law listed.
+  static constexpr GuidanceLaw first() noexcept {
+    const GuidanceLaw list[] = {Laws...};
+    return list[0];
+  }
+};
+
+/// Every wind source.
+using AllWindSources = WindSourceSet<WindSource::none, WindSource::triangle, WindSource::wind_ekf, WindSource::gnss_only,
+                                     WindSource::tracker_paper, WindSource::tracker_engineered,
+                                     WindSource::tracker_warm, WindSource::oracle>;
+/// Every guidance law.
+using AllGuidanceLaws = GuidanceLawSet<GuidanceLaw::l1, GuidanceLaw::vector_field, GuidanceLaw::npfg>;
+
+/// The wind sources and guidance laws an Autopilot compiles in (its third template argument).
+/// A block no selected source or law needs is neither instantiated nor stored (the WindEkf for
+/// wind_ekf or tracker_warm, the tracker for the tracker_* sources, the GNSS-only estimator for
+/// gnss_only; L1 with its roll stage, the vector field with the heading hold, NPFG), and
+/// Autopilot::set_params rejects an unselected choice with Status::not_compiled_in. The
+/// default, everything, is the autopilot every host test and figure uses.
+template <class WindSources = AllWindSources, class GuidanceLaws = AllGuidanceLaws>
+struct AutopilotFeatures {
+  using Winds = WindSources;
+  using Laws = GuidanceLaws;
+  /// True when the wind source is compiled in.
+  static constexpr bool has(WindSource w) noexcept { return WindSources::has(w); }
+  /// True when the guidance law is compiled in.
+  static constexpr bool has(GuidanceLaw g) noexcept { return GuidanceLaws::has(g); }
+  static constexpr bool wind_ekf = has(WindSource::wind_ekf) || has(WindSource::tracker_warm);
+  static constexpr bool tracker =
+      has(WindSource::tracker_paper) || has(WindSource::tracker_engineered) || has(WindSource::tracker_warm);
+  static constexpr bool gnss_only = has(WindSource::gnss_only);
+  /// The Params defaults: vector field and triangle when compiled in, else the first listed.
+  static constexpr GuidanceLaw default_guidance =
+      has(GuidanceLaw::vector_field) ? GuidanceLaw::vector_field : GuidanceLaws::first();
+  static constexpr WindSource default_wind_source =
+      has(WindSource::triangle) ? WindSource::triangle : WindSources::first();
+};
+
+namespace detail {
+/// Stands in for a block an Autopilot does not compile in.
+struct AbsentBlock {};
+template <bool Present, class Block>
+using MaybeBlock = std::conditional_t<Present, Block, AbsentBlock>;
+}  // namespace detail
 
 /// What the autopilot reads each step (the PX4 topics of the paper's module).
 template <class Scalar>
@@ -138,18 +206,27 @@ struct AutopilotDiagnostics {
   }
 };
 
-/// The autopilot step over a mission of up to MaxSegments lines and arcs.
-template <class Scalar, int MaxSegments = 64>
+/// The autopilot step over a mission of up to MaxSegments lines and arcs, with the wind
+/// sources and guidance laws of Features compiled in (AutopilotFeatures; default: all).
+template <class Scalar, int MaxSegments = 64, class Features = AutopilotFeatures<>>
 class Autopilot {
+  static constexpr bool has_l1 = Features::has(GuidanceLaw::l1);
+  static constexpr bool has_vf = Features::has(GuidanceLaw::vector_field);
+  static constexpr bool has_npfg = Features::has(GuidanceLaw::npfg);
+
  public:
+  /// The SPSA wind tracker, with its paper form only when tracker_paper is compiled in.
+  using Tracker = SpsaWindTracker<Scalar, 64, Features::has(WindSource::tracker_paper)>;
   using Readings = AutopilotReadings<Scalar>;
   using Output = AutopilotOutput<Scalar>;
   using Diagnostics = AutopilotDiagnostics<Scalar>;
   using Plan = SurveyPlan<Scalar, MaxSegments>;
 
+  /// Parameters. The sub-parameters of a block Features does not compile in are neither used
+  /// nor checked by valid().
   struct Params {
-    GuidanceLaw guidance{GuidanceLaw::vector_field};
-    WindSource wind_source{WindSource::triangle};
+    GuidanceLaw guidance{Features::default_guidance};    ///< vector_field when compiled in
+    WindSource wind_source{Features::default_wind_source};  ///< triangle when compiled in
     Scalar cruise_airspeed{16};       ///< airspeed setpoint [m/s]
     Scalar altitude{100};             ///< mission altitude, up [m]
     Scalar triangle_time_constant{10};  ///< low-pass of the triangle wind source [s]
@@ -165,15 +242,34 @@ class Autopilot {
     typename RollSetpoint<Scalar>::Params roll{};  ///< L1's lateral-acceleration -> roll stage
     typename AltitudeHold<Scalar>::Params altitude_hold{};
     typename PositionFilter<Scalar>::Params position{};
-    typename SpsaWindTracker<Scalar>::Params tracker{};  ///< form set from wind_source
+    typename Tracker::Params tracker{};  ///< form set from wind_source
     typename WindEkf<Scalar>::Params wind_ekf{};
     typename GnssWindEstimator<Scalar>::Params gnss_only{};
     bool valid() const noexcept {
-      return all_finite(cruise_airspeed, altitude, triangle_time_constant, min_airspeed, max_airspeed, max_dt) &&
-             cruise_airspeed > Scalar(0) && triangle_time_constant > Scalar(0) && min_airspeed >= Scalar(0) &&
-             max_airspeed > min_airspeed && max_airspeed <= Scalar(300) &&
-             max_dt > Scalar(0) && l1.valid() && vector_field.valid() && npfg_params().valid() && heading.valid() && roll.valid() &&
-             altitude_hold.valid() && position.valid() && tracker.valid() && wind_ekf.valid() && gnss_only.valid();
+      if (!(all_finite(cruise_airspeed, altitude, triangle_time_constant, min_airspeed, max_airspeed, max_dt) &&
+            cruise_airspeed > Scalar(0) && triangle_time_constant > Scalar(0) && min_airspeed >= Scalar(0) &&
+            max_airspeed > min_airspeed && max_airspeed <= Scalar(300) && max_dt > Scalar(0) && roll.valid() &&
+            altitude_hold.valid() && position.valid()))
+        return false;
+      if constexpr (has_l1) {
+        if (!l1.valid()) return false;
+      }
+      if constexpr (has_vf) {
+        if (!vector_field.valid() || !heading.valid()) return false;
+      }
+      if constexpr (has_npfg) {
+        if (!npfg_params().valid()) return false;
+      }
+      if constexpr (Features::tracker) {
+        if (!tracker.valid()) return false;
+      }
+      if constexpr (Features::wind_ekf) {
+        if (!wind_ekf.valid()) return false;
+      }
+      if constexpr (Features::gnss_only) {
+        if (!gnss_only.valid()) return false;
+      }
+      return true;
     }
     /// The NPFG parameters as used: nominal airspeed = cruise airspeed.
     typename Npfg<Scalar>::Params npfg_params() const noexcept {
@@ -183,23 +279,29 @@ class Autopilot {
     }
   };
 
-  /// Sets all parameters; invalid_params leaves everything as it was (every block's Params is
-  /// checked by valid() first, so the blocks accept theirs).
+  /// Sets all parameters; nothing changes on a rejection: not_compiled_in for a guidance law or
+  /// wind source Features does not compile in, invalid_params when valid() fails (every block's
+  /// Params is checked by valid() first, so the blocks accept theirs).
   [[nodiscard]] Status set_params(const Params& p) noexcept {
+    if (!Features::has(p.guidance) || !Features::has(p.wind_source)) return Status::not_compiled_in;
     if (!p.valid()) return Status::invalid_params;
-    (void)l1_.set_params(p.l1);
-    (void)vf_.set_params(p.vector_field);
-    (void)npfg_.set_params(p.npfg_params());
-    (void)heading_.set_params(p.heading);
+    if constexpr (has_l1) (void)l1_.set_params(p.l1);
+    if constexpr (has_vf) {
+      (void)vf_.set_params(p.vector_field);
+      (void)heading_.set_params(p.heading);
+    }
+    if constexpr (has_npfg) (void)npfg_.set_params(p.npfg_params());
     (void)roll_.set_params(p.roll);
     (void)alt_.set_params(p.altitude_hold);
     (void)position_.set_params(p.position);
-    typename SpsaWindTracker<Scalar>::Params tp = p.tracker;
-    tp.form = p.wind_source == WindSource::tracker_paper ? TrackerForm::paper : TrackerForm::engineered;
-    tp.engineered.nominal_airspeed = p.cruise_airspeed;
-    (void)tracker_.set_params(tp);
-    (void)wind_ekf_.set_params(p.wind_ekf);
-    (void)gnss_only_.set_params(p.gnss_only);
+    if constexpr (Features::tracker) {
+      typename Tracker::Params tp = p.tracker;
+      tp.form = p.wind_source == WindSource::tracker_paper ? TrackerForm::paper : TrackerForm::engineered;
+      tp.engineered.nominal_airspeed = p.cruise_airspeed;
+      (void)tracker_.set_params(tp);
+    }
+    if constexpr (Features::wind_ekf) (void)wind_ekf_.set_params(p.wind_ekf);
+    if constexpr (Features::gnss_only) (void)gnss_only_.set_params(p.gnss_only);
     params_ = p;
     return Status::ok;
   }
@@ -223,7 +325,7 @@ class Autopilot {
     segment_ = 0;
     time_in_segment_ = Scalar(0);
     finished_ = false;
-    l1_.reset();
+    if constexpr (has_l1) l1_.reset();
     return Status::ok;
   }
 
@@ -344,88 +446,100 @@ class Autopilot {
       case WindSource::oracle:
         wind_ = in.oracle_wind;
         return Status::ok;
-      case WindSource::triangle: {
-        if (!have_airspeed || !in.attitude_valid) return Status::not_observable;
-        if (!in.gnss_valid || !in.gnss_fresh) return Status::not_observable;
-        const Vector2<Scalar> raw = wind_from_triangle(Vector2<Scalar>(in.gnss_velocity.template head<2>()),
-                                                       heading, horizontal_airspeed);
-        if (!triangle_started_) {
-          wind_.template head<2>() = raw;
-          triangle_started_ = true;
-        } else {
-          const Scalar k = dt / (params_.triangle_time_constant + dt);
-          wind_.template head<2>() += k * (raw - wind_.template head<2>());
+      case WindSource::triangle:
+        if constexpr (Features::has(WindSource::triangle)) {
+          if (!have_airspeed || !in.attitude_valid) return Status::not_observable;
+          if (!in.gnss_valid || !in.gnss_fresh) return Status::not_observable;
+          const Vector2<Scalar> raw = wind_from_triangle(Vector2<Scalar>(in.gnss_velocity.template head<2>()),
+                                                         heading, horizontal_airspeed);
+          if (!triangle_started_) {
+            wind_.template head<2>() = raw;
+            triangle_started_ = true;
+          } else {
+            const Scalar k = dt / (params_.triangle_time_constant + dt);
+            wind_.template head<2>() += k * (raw - wind_.template head<2>());
+          }
+          wind_(2) = Scalar(0);
+          return Status::ok;
         }
-        wind_(2) = Scalar(0);
-        return Status::ok;
-      }
-      case WindSource::wind_ekf: {
-        const Status st = run_wind_ekf(in, dt);
-        if (wind_ekf_.initialized()) {
-          wind_ << wind_ekf_.wind(), Scalar(0);
-          airspeed_scale_ = wind_ekf_.scale() > Scalar(0) ? Scalar(1) / wind_ekf_.scale() : Scalar(1);
+        break;
+      case WindSource::wind_ekf:
+        if constexpr (Features::has(WindSource::wind_ekf)) {
+          const Status st = run_wind_ekf(in, dt);
+          if (wind_ekf_.initialized()) {
+            wind_ << wind_ekf_.wind(), Scalar(0);
+            airspeed_scale_ = wind_ekf_.scale() > Scalar(0) ? Scalar(1) / wind_ekf_.scale() : Scalar(1);
+          }
+          return st;
         }
-        return st;
-      }
-      case WindSource::gnss_only: {
-        if (gnss_only_.initialized()) (void)gnss_only_.predict(dt);
-        if (!in.gnss_valid || !in.gnss_fresh || !in.attitude_valid) return Status::not_observable;
-        const Status up = gnss_only_.update(Vector2<Scalar>(in.gnss_velocity.template head<2>()), heading);
-        Vector2<Scalar> w;
-        Scalar va = Scalar(0);
-        const Status est = gnss_only_.estimate(w, va);
-        if (est == Status::ok) {
-          wind_ << w, Scalar(0);
-          if (!have_airspeed) estimated_airspeed_ = va;
+        break;
+      case WindSource::gnss_only:
+        if constexpr (Features::gnss_only) {
+          if (gnss_only_.initialized()) (void)gnss_only_.predict(dt);
+          if (!in.gnss_valid || !in.gnss_fresh || !in.attitude_valid) return Status::not_observable;
+          const Status up = gnss_only_.update(Vector2<Scalar>(in.gnss_velocity.template head<2>()), heading);
+          Vector2<Scalar> w;
+          Scalar va = Scalar(0);
+          const Status est = gnss_only_.estimate(w, va);
+          if (est == Status::ok) {
+            wind_ << w, Scalar(0);
+            if (!have_airspeed) estimated_airspeed_ = va;
+          }
+          return up != Status::ok ? up : est;
         }
-        return up != Status::ok ? up : est;
-      }
+        break;
       case WindSource::tracker_paper:
       case WindSource::tracker_engineered:
-      case WindSource::tracker_warm: {
-        if (params_.wind_source == WindSource::tracker_warm) (void)run_wind_ekf(in, dt);
-        TrackerReadings<Scalar> tr;
-        tr.attitude = in.attitude;
-        tr.attitude_valid = in.attitude_valid;
-        if (position_.initialized()) {
-          tr.position << position_.position(), in.gnss_position(2);
-        } else {
-          tr.position = in.gnss_position;
+      case WindSource::tracker_warm:
+        if constexpr (Features::tracker) {
+          if constexpr (Features::has(WindSource::tracker_warm)) {
+            if (params_.wind_source == WindSource::tracker_warm) (void)run_wind_ekf(in, dt);
+          }
+          TrackerReadings<Scalar> tr;
+          tr.attitude = in.attitude;
+          tr.attitude_valid = in.attitude_valid;
+          if (position_.initialized()) {
+            tr.position << position_.position(), in.gnss_position(2);
+          } else {
+            tr.position = in.gnss_position;
+          }
+          tr.gnss_velocity = in.gnss_velocity;
+          tr.gnss_valid = in.gnss_valid;
+          tr.gnss_fresh = in.gnss_fresh;
+          tr.airspeed = in.airspeed;
+          tr.airspeed_valid = have_airspeed;
+          const SurveySegment<Scalar>& s = plan_.segments[segment_];
+          tr.on_leg = s.kind == SurveySegment<Scalar>::Kind::line;
+          tr.leg_start = s.kind == SurveySegment<Scalar>::Kind::line ? s.line.a : s.start();
+          tr.leg_end = s.kind == SurveySegment<Scalar>::Kind::line ? s.line.b : s.end();
+          tr.wanted_course = last_course_command_;
+          tr.target_altitude = params_.altitude;
+          tr.air_climb_rate = climb_command_;
+          TrackerOutput<Scalar> to;
+          const Status st = tracker_.step(tr, dt, to);
+          if (st == Status::rejected_non_finite || st == Status::rejected_bad_dt) return st;
+          tracker_pitot_fault_ = to.pitot_fault;
+          wind_ = to.wind;
+          guidance_wind_ = to.control;
+          if (params_.wind_source != WindSource::tracker_paper) {
+            airspeed_scale_ = to.airspeed_scale;
+            heading_bias_ = to.heading_bias;
+            estimated_airspeed_ = to.airspeed;
+          }
+          if constexpr (Features::has(WindSource::tracker_warm)) {
+            if (params_.wind_source == WindSource::tracker_warm && !to.converged && wind_ekf_.initialized()) {
+              // Until the tracker's window can estimate, fly the WindEkf's wind and start the
+              // tracker from it.
+              wind_ << wind_ekf_.wind(), Scalar(0);
+              guidance_wind_ = wind_;
+              (void)tracker_.warm_start(wind_);
+            }
+          }
+          return st;
         }
-        tr.gnss_velocity = in.gnss_velocity;
-        tr.gnss_valid = in.gnss_valid;
-        tr.gnss_fresh = in.gnss_fresh;
-        tr.airspeed = in.airspeed;
-        tr.airspeed_valid = have_airspeed;
-        const SurveySegment<Scalar>& s = plan_.segments[segment_];
-        tr.on_leg = s.kind == SurveySegment<Scalar>::Kind::line;
-        tr.leg_start = s.kind == SurveySegment<Scalar>::Kind::line ? s.line.a : s.start();
-        tr.leg_end = s.kind == SurveySegment<Scalar>::Kind::line ? s.line.b : s.end();
-        tr.wanted_course = last_course_command_;
-        tr.target_altitude = params_.altitude;
-        tr.air_climb_rate = climb_command_;
-        TrackerOutput<Scalar> to;
-        const Status st = tracker_.step(tr, dt, to);
-        if (st == Status::rejected_non_finite || st == Status::rejected_bad_dt) return st;
-        tracker_pitot_fault_ = to.pitot_fault;
-        wind_ = to.wind;
-        guidance_wind_ = to.control;
-        if (params_.wind_source != WindSource::tracker_paper) {
-          airspeed_scale_ = to.airspeed_scale;
-          heading_bias_ = to.heading_bias;
-          estimated_airspeed_ = to.airspeed;
-        }
-        if (params_.wind_source == WindSource::tracker_warm && !to.converged && wind_ekf_.initialized()) {
-          // Until the tracker's window can estimate, fly the WindEkf's wind and start the
-          // tracker from it.
-          wind_ << wind_ekf_.wind(), Scalar(0);
-          guidance_wind_ = wind_;
-          (void)tracker_.warm_start(wind_);
-        }
-        return st;
-      }
+        break;
     }
-    return Status::invalid_params;
+    return Status::not_compiled_in;  // unreachable: set_params accepts compiled-in sources only
   }
 
   // The WindEkf cycle, as PX4's wind estimator runs it: predict, then fuse the true airspeed
@@ -452,9 +566,11 @@ class Autopilot {
     } else if (status != Status::not_observable) {
       diag_.wind = status;
     }
-    if (src == WindSource::wind_ekf || src == WindSource::tracker_warm) {
-      diag_.wind_reinits = wind_ekf_.reinit_count();
-      diag_.airspeed_fault = wind_ekf_.airspeed_fault();
+    if constexpr (Features::wind_ekf) {
+      if (src == WindSource::wind_ekf || src == WindSource::tracker_warm) {
+        diag_.wind_reinits = wind_ekf_.reinit_count();
+        diag_.airspeed_fault = wind_ekf_.airspeed_fault();
+      }
     }
     if (src == WindSource::tracker_paper || src == WindSource::tracker_engineered || src == WindSource::tracker_warm) {
       diag_.airspeed_fault = diag_.airspeed_fault || tracker_pitot_fault_;
@@ -481,7 +597,7 @@ class Autopilot {
     if (segment_ + 1 < plan_.count) {
       ++segment_;
       time_in_segment_ = Scalar(0);
-      l1_.reset();
+      if constexpr (has_l1) l1_.reset();
     } else {
       finished_ = true;
     }
@@ -492,33 +608,45 @@ class Autopilot {
     const SurveySegment<Scalar>& s = plan_.segments[segment_];
     const bool line = s.kind == SurveySegment<Scalar>::Kind::line;
     const Vector2<Scalar> wind2 = guidance_wind_.template head<2>();
-    if (params_.guidance == GuidanceLaw::l1) {
-      L1Output<Scalar> o;
-      const Status st = line ? l1_.update_line(p, v, s.line, dt, o) : l1_.update_orbit(p, v, s.arc.orbit, dt, o);
+    if constexpr (has_l1) {
+      if (params_.guidance == GuidanceLaw::l1) {
+        L1Output<Scalar> o;
+        const Status st = line ? l1_.update_line(p, v, s.line, dt, o) : l1_.update_orbit(p, v, s.arc.orbit, dt, o);
+        if (st != Status::ok) return st;
+        out.cross_track = o.cross_track;
+        const Scalar vg = v.norm();
+        out.course_command = course_of(v) + (vg > Scalar(1) ? o.lateral_accel / vg * dt : Scalar(0));
+        return roll_.from_lateral_accel(o.lateral_accel, dt, roll);
+      }
+    }
+    if constexpr (has_npfg) {
+      if (params_.guidance == GuidanceLaw::npfg) {
+        NpfgOutput<Scalar> o;
+        const bool wind_valid = params_.wind_source != WindSource::none;
+        const Status st = line ? npfg_.update_line(p, v, heading, horizontal_airspeed, s.line, wind2, wind_valid, o)
+                               : npfg_.update_orbit(p, v, heading, horizontal_airspeed, s.arc.orbit, wind2, wind_valid, o);
+        if (st != Status::ok) return st;
+        out.cross_track = o.course.cross_track;
+        out.course_command = o.course.course_command();
+        airspeed_ref = o.heading.airspeed_reference;
+        return roll_.from_roll(o.roll_setpoint, dt, roll);
+      }
+    }
+    if constexpr (has_vf) {
+      VectorFieldOutput<Scalar> o;
+      const Status st = line ? vf_.update_line(p, v, s.line, horizontal_airspeed, wind2, o)
+                             : vf_.update_orbit(p, v, s.arc.orbit, horizontal_airspeed, wind2, o);
       if (st != Status::ok) return st;
       out.cross_track = o.cross_track;
-      const Scalar vg = v.norm();
-      out.course_command = course_of(v) + (vg > Scalar(1) ? o.lateral_accel / vg * dt : Scalar(0));
-      return roll_.from_lateral_accel(o.lateral_accel, dt, roll);
+      out.course_command = o.course_command;
+      return heading_.update(o.heading_command, heading, horizontal_airspeed, o.heading_rate, dt, roll);
+    } else {
+      (void)heading;
+      (void)horizontal_airspeed;
+      (void)line;
+      (void)wind2;
+      return Status::not_compiled_in;  // unreachable: set_params accepts compiled-in laws only
     }
-    if (params_.guidance == GuidanceLaw::npfg) {
-      NpfgOutput<Scalar> o;
-      const bool wind_valid = params_.wind_source != WindSource::none;
-      const Status st = line ? npfg_.update_line(p, v, heading, horizontal_airspeed, s.line, wind2, wind_valid, o)
-                             : npfg_.update_orbit(p, v, heading, horizontal_airspeed, s.arc.orbit, wind2, wind_valid, o);
-      if (st != Status::ok) return st;
-      out.cross_track = o.course.cross_track;
-      out.course_command = o.course.course_command();
-      airspeed_ref = o.heading.airspeed_reference;
-      return roll_.from_roll(o.roll_setpoint, dt, roll);
-    }
-    VectorFieldOutput<Scalar> o;
-    const Status st = line ? vf_.update_line(p, v, s.line, horizontal_airspeed, wind2, o)
-                           : vf_.update_orbit(p, v, s.arc.orbit, horizontal_airspeed, wind2, o);
-    if (st != Status::ok) return st;
-    out.cross_track = o.cross_track;
-    out.course_command = o.course_command;
-    return heading_.update(o.heading_command, heading, horizontal_airspeed, o.heading_rate, dt, roll);
   }
 
   Params params_{};
@@ -526,16 +654,16 @@ class Autopilot {
   int segment_{0};
   Scalar time_in_segment_{0};
   bool finished_{false};
-  L1Guidance<Scalar> l1_{};
-  VectorFieldGuidance<Scalar> vf_{};
-  Npfg<Scalar> npfg_{};
-  HeadingHold<Scalar> heading_{};
+  detail::MaybeBlock<has_l1, L1Guidance<Scalar>> l1_{};
+  detail::MaybeBlock<has_vf, VectorFieldGuidance<Scalar>> vf_{};
+  detail::MaybeBlock<has_npfg, Npfg<Scalar>> npfg_{};
+  detail::MaybeBlock<has_vf, HeadingHold<Scalar>> heading_{};
   RollSetpoint<Scalar> roll_{};
   AltitudeHold<Scalar> alt_{};
   PositionFilter<Scalar> position_{};
-  SpsaWindTracker<Scalar> tracker_{};
-  WindEkf<Scalar> wind_ekf_{};
-  GnssWindEstimator<Scalar> gnss_only_{};
+  detail::MaybeBlock<Features::tracker, Tracker> tracker_{};
+  detail::MaybeBlock<Features::wind_ekf, WindEkf<Scalar>> wind_ekf_{};
+  detail::MaybeBlock<Features::gnss_only, GnssWindEstimator<Scalar>> gnss_only_{};
   Vector3<Scalar> wind_{Vector3<Scalar>::Zero()};           ///< published estimate
   Vector3<Scalar> guidance_wind_{Vector3<Scalar>::Zero()};  ///< what the guidance flies with (paper tracker: + trial perturbation)
   Scalar airspeed_scale_{1};        ///< true / measured airspeed, from the wind source

@@ -25,6 +25,7 @@ enum class Status : std::uint8_t {
   too_many_rejections,   ///< an optimizer stopped after repeated rejected iterations
   stalled,               ///< an optimizer's stall rule ended the run
   sensor_fault,          ///< a sensor was declared faulty (stale, frozen, persistently gated)
+  not_compiled_in,       ///< a choice (wind source, guidance law, form) this build did not compile in
   count_                 ///< number of codes; not a result
 };
 
@@ -50,6 +51,7 @@ constexpr const char* to_string(Status s) noexcept {
     case Status::too_many_rejections: return "too_many_rejections";
     case Status::stalled: return "stalled";
     case Status::sensor_fault: return "sensor_fault";
+    case Status::not_compiled_in: return "not_compiled_in";
     case Status::count_: break;
   }
   return "unknown";

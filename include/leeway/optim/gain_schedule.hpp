@@ -144,4 +144,36 @@ class GainSchedule {
   long last_k_ = -1;
 };
 
+/// Constant gains a_k = a, c_k = c as a schedule of their own: the same gains as
+/// GainSchedule in GainMode::constant, without the decaying branch, so a firmware that only
+/// tracks (the SPSA wind tracker) does not link the power function (about 2 KB of float libm
+/// on a Cortex-M4F). Not calibratable (Spsa::calibrate needs GainSchedule).
+template <class Scalar>
+class ConstantGains {
+ public:
+  struct Params {
+    Scalar a = Scalar(0.16);  ///< step gain (as GainSchedule::Params::a)
+    Scalar c = Scalar(0.3);   ///< perturbation size (as GainSchedule::Params::c; at most 1e6)
+    /// a, c > 0 and finite, c at most 1e6 (GainSchedule's ranges).
+    bool valid() const noexcept {
+      return all_finite(a, c) && a > Scalar(0) && c > Scalar(0) && c <= Scalar(1e6f);
+    }
+  };
+
+  explicit ConstantGains(const Params& p = Params()) noexcept : p_(p) {}
+
+  /// Nothing to plan: the gains do not depend on the run's length.
+  void plan(long /*iterations*/) noexcept {}
+  /// The gains of iteration k: always (a, c).
+  SpsaGains<Scalar> at(long /*k*/) const noexcept { return {p_.a, p_.c}; }
+  /// As at(k).
+  SpsaGains<Scalar> exact(long /*k*/) const noexcept { return {p_.a, p_.c}; }
+  /// No stability constant: 0.
+  Scalar stability() const noexcept { return Scalar(0); }
+  const Params& params() const noexcept { return p_; }
+
+ private:
+  Params p_;
+};
+
 }  // namespace leeway

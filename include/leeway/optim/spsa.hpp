@@ -237,6 +237,24 @@ class Spsa {
     configure_derived();
   }
 
+  /// Replaces only the box, in place: after reset() the optimizer runs exactly as after
+  /// configure() with these bounds and the other parameters unchanged, without the full Params
+  /// check (a firmware that restarts its optimizer in another box, as the wind tracker does
+  /// when its airspeed mode changes, keeps the check out of its 10 Hz step). invalid_params,
+  /// nothing changed, when the bounds break Params::valid()'s box rules (lower <= upper with no
+  /// NaN, no lower bound of +inf, no upper bound of -inf). reset() must be called again.
+  [[nodiscard]] Status set_bounds(const VectorN& lower, const VectorN& upper) noexcept {
+    if (!(lower.array() <= upper.array()).all() || (lower.array() == std::numeric_limits<Scalar>::infinity()).any() ||
+        (upper.array() == -std::numeric_limits<Scalar>::infinity()).any())
+      return Status::invalid_params;
+    p_.lower = lower;
+    p_.upper = upper;
+    bounded_ = (p_.lower.array() > -std::numeric_limits<Scalar>::infinity()).any() ||
+               (p_.upper.array() < std::numeric_limits<Scalar>::infinity()).any();
+    initialized_ = false;
+    return Status::ok;
+  }
+
   /// Starts a run at x0: restarts the generator from the seed and the perturbation source,
   /// fixes the automatic A from planned_iterations (0: unknown, A = 0).
   /// invalid_params, rejected_non_finite (x0), rejected_out_of_range (x0 outside the box).

@@ -91,15 +91,18 @@ struct TrackerOutput {
   bool pitot_fault{false};    ///< engineered: the airspeed sensor was declared faulty (latched)
 };
 
-/// The tracker. Window is the capacity of the engineered form's sample window.
-template <class Scalar, int Window = 64>
+/// The tracker. Window is the capacity of the engineered form's sample window. PaperForm
+/// false leaves the paper form out of the build (set_params rejects it with not_compiled_in):
+/// a firmware that flies the engineered form does not carry it.
+template <class Scalar, int Window = 64, bool PaperForm = true>
 class SpsaWindTracker {
   static_assert(Window >= 4, "the window needs a few samples");
 
  public:
   using Readings = TrackerReadings<Scalar>;
   using Output = TrackerOutput<Scalar>;
-  using Optimizer = Spsa<Scalar, 4>;
+  /// Constant gains as a schedule of their own: the tracker never decays its gains, so no pow is linked.
+  using Optimizer = Spsa<Scalar, 4, ConstantGains<Scalar>>;
 
   struct PaperParams {
     Scalar alpha1{Scalar(0.05)};  ///< direction gain [1/rad]: theta step = alpha1 beta eps_theta
@@ -169,10 +172,13 @@ class SpsaWindTracker {
 
   SpsaWindTracker() noexcept { (void)set_params(Params{}); }
 
-  /// Sets the parameters and restarts (estimates at zero); invalid_params keeps everything.
+  /// Sets the parameters and restarts (estimates at zero); invalid_params, or not_compiled_in
+  /// for the paper form without PaperForm, keeps everything.
   [[nodiscard]] Status set_params(const Params& p) noexcept {
+    if (!PaperForm && p.form == TrackerForm::paper) return Status::not_compiled_in;
     if (!p.valid()) return Status::invalid_params;
     params_ = p;
+    configure_optimizer();
     restart();
     return Status::ok;
   }
@@ -232,7 +238,12 @@ class SpsaWindTracker {
       return Status::rejected_out_of_range;
     if (in.airspeed_valid && !(in.airspeed >= Scalar(0) && in.airspeed <= params_.max_airspeed))
       return Status::rejected_out_of_range;
-    const Status st = params_.form == TrackerForm::paper ? step_paper(in, out) : step_engineered(in, dt, out);
+    Status st;
+    if constexpr (PaperForm) {
+      st = params_.form == TrackerForm::paper ? step_paper(in, out) : step_engineered(in, dt, out);
+    } else {
+      st = step_engineered(in, dt, out);
+    }
     if (st == Status::degenerate_geometry) return st;  // rejected before anything changed
     out.direction = theta_;
     out.strength = b_;
@@ -323,22 +334,30 @@ class SpsaWindTracker {
     return sum / static_cast<Scalar>(count_) + prior;
   }
 
-  void start_optimizer() noexcept {
+  // The optimizer's parameters but its box, set once per set_params (the box depends on the
+  // airspeed mode and is set at each start).
+  void configure_optimizer() noexcept {
     const EngineeredParams& e = params_.engineered;
     typename Optimizer::Params op;
-    op.gains.mode = GainMode::constant;
     op.gains.a = e.gain;
     op.gains.c = e.perturbation;
     op.form = GradientForm::two_measurement;
     op.seed = params_.seed;
+    optimizer_.configure(op);  // in place: a temporary Optimizer costs 0.8 KB of stack
+  }
+
+  void start_optimizer() noexcept {
+    const EngineeredParams& e = params_.engineered;
     const Scalar w = e.max_wind, v0 = e.nominal_airspeed;
     // Bounds: wind components +-max_wind, airspeed scale 0.7-1.3 (or airspeed 5-40 m/s),
-    // heading bias +-15 deg.
-    op.lower << -w, -w, mode_airspeed_ ? -Scalar(0.3) * v0 : Scalar(5) - v0, -Scalar(0.26) * v0;
-    op.upper << w, w, mode_airspeed_ ? Scalar(0.3) * v0 : Scalar(40) - v0, Scalar(0.26) * v0;
-    optimizer_.configure(op);  // in place: a temporary Optimizer costs 0.8 KB of stack
+    // heading bias +-15 deg. Only the box changes: the optimizer runs as if configured with
+    // it (Spsa::set_bounds), without the full parameter check in the 10 Hz step.
+    Vector<Scalar, 4> lower, upper;
+    lower << -w, -w, mode_airspeed_ ? -Scalar(0.3) * v0 : Scalar(5) - v0, -Scalar(0.26) * v0;
+    upper << w, w, mode_airspeed_ ? Scalar(0.3) * v0 : Scalar(40) - v0, Scalar(0.26) * v0;
+    (void)optimizer_.set_bounds(lower, upper);  // finite, lower < upper: max_wind, v0 > 0
     Vector<Scalar, 4> z = to_z(x_);
-    z = z.cwiseMax(op.lower).cwiseMin(op.upper);
+    z = z.cwiseMax(lower).cwiseMin(upper);
     x_ = from_z(z);
     (void)optimizer_.reset(z);  // finite and inside the box
     optimizer_started_ = true;
