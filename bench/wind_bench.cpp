@@ -1,6 +1,7 @@
 // Wind layer: the 3-D wind triangle (quaternion attitude, body rates, lever arm), the 2-D
-// Pitot-only triangle, and one WindEkf cycle at 10 Hz (predict + airspeed fusion, and
-// predict + airspeed + synthetic zero-sideslip fusion) on an 18 m/s loiter in a (3, -4) wind.
+// Pitot-only triangle, and one WindEkf cycle at 10 Hz (predict + airspeed fusion; predict +
+// airspeed + synthetic zero-sideslip fusion; and with the vertical wind state, + an angle of
+// attack) on an 18 m/s loiter in a (3, -4) wind.
 #include <cmath>
 
 #include "leeway/wind.hpp"
@@ -66,17 +67,20 @@ void BM_triangle_2d(benchmark::State& state) {
 LEEWAY_BENCH_TEMPLATE(BM_triangle_2d, float);
 LEEWAY_BENCH_TEMPLATE(BM_triangle_2d, double);
 
-template <class S, bool Sideslip>
+/// Fusions per cycle: 1 airspeed; 2 + synthetic zero sideslip; 3 + angle of attack (the
+/// filter with the vertical wind state).
+template <class S, int Fusions>
 void wind_ekf_cycle(benchmark::State& state) {
   const Loiter<S> l;
-  leeway::WindEkf<S> f;
+  leeway::WindEkf<S, Fusions == 3> f;
   if (f.fuse_airspeed(l.vg[0], l.q[0], l.tas[0]) != Status::ok) std::abort();
   int i = 1;
   int ok = 0;
   for (auto _ : state) {
     ok += f.predict(S(0.1f)) == Status::ok;
     ok += f.fuse_airspeed(l.vg[i], l.q[i], l.tas[i]) == Status::ok;
-    if constexpr (Sideslip) ok += f.fuse_sideslip(l.vg[i], l.q[i]) == Status::ok;
+    if constexpr (Fusions >= 2) ok += f.fuse_sideslip(l.vg[i], l.q[i]) == Status::ok;
+    if constexpr (Fusions == 3) ok += f.fuse_angle_of_attack(l.vg[i], l.q[i], S(0)) == Status::ok;
     benchmark::DoNotOptimize(f.state().data());
     i = (i + 1) & (kTable - 1);
   }
@@ -85,13 +89,17 @@ void wind_ekf_cycle(benchmark::State& state) {
 }
 
 template <class S>
-void BM_wind_ekf_airspeed(benchmark::State& s) { wind_ekf_cycle<S, false>(s); }
+void BM_wind_ekf_airspeed(benchmark::State& s) { wind_ekf_cycle<S, 1>(s); }
 template <class S>
-void BM_wind_ekf_airspeed_sideslip(benchmark::State& s) { wind_ekf_cycle<S, true>(s); }
+void BM_wind_ekf_airspeed_sideslip(benchmark::State& s) { wind_ekf_cycle<S, 2>(s); }
+template <class S>
+void BM_wind_ekf_vertical(benchmark::State& s) { wind_ekf_cycle<S, 3>(s); }
 LEEWAY_BENCH_TEMPLATE(BM_wind_ekf_airspeed, float);
 LEEWAY_BENCH_TEMPLATE(BM_wind_ekf_airspeed, double);
 LEEWAY_BENCH_TEMPLATE(BM_wind_ekf_airspeed_sideslip, float);
 LEEWAY_BENCH_TEMPLATE(BM_wind_ekf_airspeed_sideslip, double);
+LEEWAY_BENCH_TEMPLATE(BM_wind_ekf_vertical, float);
+LEEWAY_BENCH_TEMPLATE(BM_wind_ekf_vertical, double);
 
 }  // namespace
 

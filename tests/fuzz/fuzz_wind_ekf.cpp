@@ -1,7 +1,9 @@
 // Fuzz harness: WindEkf and GnssWindEstimator (wind/wind_ekf.hpp, wind/gnss_wind_estimator.hpp).
 // Bytes -> a flight in float or double: readings that change (ground velocity, attitude,
 // airspeed) and, in any order, WindEkf init / predict / fuse_airspeed / fuse_sideslip /
-// set_params and GnssWindEstimator predict / update / set_params / estimate. After every call,
+// set_params and GnssWindEstimator predict / update / set_params / estimate. Every WindEkf
+// call goes to the 3-state filter and to the one with the vertical wind state, which also
+// fuses the sideslip case's angle as an angle of attack. After every call,
 // accepted or rejected: once initialized the state is finite and the covariance finite,
 // exactly symmetric with a non-negative diagonal; a call that does not return ok leaves state,
 // covariance and initialization bit for bit as they were (filter_fuzz.hpp's FilterGuard);
@@ -24,9 +26,9 @@ S decode_dt(Input& in) {
   return in.range(0, 3) != 0 ? S(0.1) : in.scalar<S>(S(1));
 }
 
-template <class S>
-typename WindEkf<S>::Params decode_wind_ekf_params(Input& in) {
-  typename WindEkf<S>::Params p;
+/// The fields both WindEkf variants have, into either's Params.
+template <class S, class P>
+void decode_wind_ekf_common(Input& in, P& p) {
   if (in.boolean()) p.wind_noise_density = in.scalar<S>(S(0.1));
   if (in.boolean()) p.scale_noise_density = in.scalar<S>(S(1e-4f));
   if (in.boolean()) p.airspeed_variance = in.scalar<S>(S(4));
@@ -46,7 +48,16 @@ typename WindEkf<S>::Params decode_wind_ekf_params(Input& in) {
   if (in.boolean()) p.reinit_after = in.scalar<S>(S(10));
   if (in.boolean()) p.frozen_after = in.scalar<S>(S(4));
   if (in.boolean()) p.recover_after = in.scalar<S>(S(10));
-  return p;
+}
+
+/// The vertical filter's own fields.
+template <class S>
+void decode_vertical_params(Input& in, typename WindEkf<S, true>::Params& p) {
+  if (in.boolean()) p.vertical_noise_density = in.scalar<S>(S(0.1));
+  if (in.boolean()) p.vertical_variance_max = in.scalar<S>(S(50));
+  if (in.boolean()) p.initial_vertical_variance = in.scalar<S>(S(4));
+  if (in.boolean()) p.aoa_variance = in.scalar<S>(S(0.01f));
+  if (in.boolean()) p.aoa_gate = in.scalar<S>(S(5));
 }
 
 template <class S>
@@ -66,6 +77,7 @@ typename GnssWindEstimator<S>::Params decode_gnss_params(Input& in) {
 template <class S>
 void run(Input& in) {
   WindEkf<S> ekf;
+  WindEkf<S, true> ekv;
   GnssWindEstimator<S> gnss;
   // The readings of the flight, changed by some operations and used by the others.
   Vector3<S> vg(S(15), S(3), S(0));
@@ -73,16 +85,46 @@ void run(Input& in) {
   S tas = S(15);
   while (!in.done()) {
     const FilterGuard<WindEkf<S>> ge(ekf);
+    const FilterGuard<WindEkf<S, true>> gv(ekv);
     const FilterGuard<GnssWindEstimator<S>> gg(gnss);
     switch (in.range(0, 11)) {
       case 0: vg = in.matrix<Vector3<S>>(S(30)); break;
       case 1: q = decode_attitude<S>(in); break;
       case 2: tas = in.scalar<S>(S(40)); break;
-      case 3: ge.check(ekf.init(vg, q, tas)); break;
-      case 4: ge.check(ekf.predict(decode_dt<S>(in))); break;
-      case 5: ge.check(ekf.fuse_airspeed(vg, q, tas)); break;
-      case 6: ge.check(ekf.fuse_sideslip(vg, q, in.boolean() ? S(0) : in.scalar<S>(S(0.3)))); break;
-      case 7: ge.check(set_params_checked(ekf, decode_wind_ekf_params<S>(in))); break;
+      case 3:
+        ge.check(ekf.init(vg, q, tas));
+        gv.check(ekv.init(vg, q, tas));
+        break;
+      case 4: {
+        const S dt = decode_dt<S>(in);
+        ge.check(ekf.predict(dt));
+        gv.check(ekv.predict(dt));
+        break;
+      }
+      case 5:
+        ge.check(ekf.fuse_airspeed(vg, q, tas));
+        gv.check(ekv.fuse_airspeed(vg, q, tas));
+        break;
+      case 6: {
+        const S angle = in.boolean() ? S(0) : in.scalar<S>(S(0.3));
+        ge.check(ekf.fuse_sideslip(vg, q, angle));
+        gv.check(ekv.fuse_sideslip(vg, q, angle));
+        const FilterGuard<WindEkf<S, true>> gv2(ekv);
+        gv2.check(ekv.fuse_angle_of_attack(vg, q, angle));
+        break;
+      }
+      case 7: {
+        // The same bytes decode the common fields of both, then the vertical filter's own.
+        typename WindEkf<S>::Params p;
+        typename WindEkf<S, true>::Params pv;
+        Input same = in;
+        decode_wind_ekf_common<S>(same, pv);
+        decode_wind_ekf_common<S>(in, p);
+        decode_vertical_params<S>(in, pv);
+        ge.check(set_params_checked(ekf, p));
+        gv.check(set_params_checked(ekv, pv));
+        break;
+      }
       case 8: gg.check(gnss.predict(decode_dt<S>(in))); break;
       case 9: {
         // The heading of the attitude (when it has one) or a decoded one.

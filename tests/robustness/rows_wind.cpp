@@ -202,16 +202,16 @@ RowResult eas_row() {
 
 // ---- WindEkf
 
-template <class S>
-Observed wind_ekf_state(const WindEkf<S>& f) {
+template <class S, bool V>
+Observed wind_ekf_state(const WindEkf<S, V>& f) {
   Observed o;
   put(o, f.state(), f.covariance(), f.initialized() ? 1.0 : 0.0, f.airspeed_fault() ? 1.0 : 0.0,
       static_cast<double>(f.reinit_count()), f.time());
   return o;
 }
 
-template <class S>
-void wind_ekf_setup(WindEkf<S>& f) {
+template <class S, bool V>
+void wind_ekf_setup(WindEkf<S, V>& f) {
   // Initialized from a first reading, then a few seconds of consistent flight.
   const Vector3<S> vg(S(18), S(3), S(0));
   (void)f.fuse_airspeed(vg, attitude(S(0.1)), S(16.7));
@@ -314,6 +314,26 @@ RowResult wind_ekf_fuse_sideslip_row() {
       .observe([](const T& t) { return wind_ekf_state(t.f); })
       .nonfinite({[](A& a, double v) { a.vg(0) = S(v); }, [](A& a, double v) { a.q.w() = S(v); },
                   [](A& a, double v) { a.beta = S(v); }})
+      .bad(c_quat, [](A& a) { a.q = Quaternion<S>(S(0), S(0), S(0), S(0)); })
+      .run();
+}
+
+template <class S>
+RowResult wind_ekf_fuse_angle_of_attack_row() {
+  struct T {
+    WindEkf<S, true> f{};
+  };
+  struct A {
+    Vector3<S> vg = Vector3<S>(S(18), S(3), S(0));
+    Quaternion<S> q = attitude(S(0.1));
+    S alpha = S(0.05);
+  };
+  return Row<T, A>("wind", "WindEkf<S, true>::fuse_angle_of_attack", "wind/wind_ekf.hpp",
+                   [](T& t) { wind_ekf_setup(t.f); }, A{},
+                   [](T& t, const A& a) { return t.f.fuse_angle_of_attack(a.vg, a.q, a.alpha); })
+      .observe([](const T& t) { return wind_ekf_state(t.f); })
+      .nonfinite({[](A& a, double v) { a.vg(2) = S(v); }, [](A& a, double v) { a.q.x() = S(v); },
+                  [](A& a, double v) { a.alpha = S(v); }})
       .bad(c_quat, [](A& a) { a.q = Quaternion<S>(S(0), S(0), S(0), S(0)); })
       .run();
 }
@@ -522,6 +542,7 @@ void add_wind_rows(Table& t) {
   RB_BOTH(t, wind_ekf_predict_row);
   RB_BOTH(t, wind_ekf_fuse_airspeed_row);
   RB_BOTH(t, wind_ekf_fuse_sideslip_row);
+  RB_BOTH(t, wind_ekf_fuse_angle_of_attack_row);
   RB_BOTH(t, gnss_set_params_row);
   RB_BOTH(t, gnss_predict_row);
   RB_BOTH(t, gnss_update_row);

@@ -1,5 +1,6 @@
 // Wind layer self-tests in float: the 3-D triangle's known answers (lever arm, downdraft),
-// ISA sea-level density, and one WindEkf cycle from its initialization.
+// ISA sea-level density, one WindEkf cycle from its initialization, and the vertical wind
+// state's known answer (angle of attack 0.05 rad at 20 m/s).
 #include "checks.hpp"
 #include "leeway/wind.hpp"
 
@@ -44,6 +45,29 @@ void checks_wind(Runner& r) {
   r.near(f.wind()(0), 3.0f, 1e-4f, "wind north kept");
   r.near(f.scale(), 1.0f, 1e-5f, "scale kept");
   r.check(f.fuse_airspeed(vg, q, 40.0f) == Status::rejected_gated, "22 m/s airspeed jump gated");
+
+  r.section("wind/wind_ekf vertical");
+  // Level flight north at 20 m/s true airspeed, 15 m/s ground speed, angle of attack 0.05 rad,
+  // scale held at 1: w = (15 - 20 cos 0.05, 0, -20 sin 0.05) = (-4.97501, 0, -0.999583).
+  WindEkf<S, true> fv;
+  WindEkf<S, true>::Params pv;
+  pv.frozen_after = 1e6f;
+  pv.initial_scale_variance = 1e-10f;
+  pv.scale_noise_density = 0.0f;
+  r.check(fv.set_params(pv) == Status::ok, "params");
+  const Vector3<S> vn(15.0f, 0.0f, 0.0f);
+  r.check(fv.fuse_airspeed(vn, q, 20.0f) == Status::ok, "initialized");
+  int ok = 0;
+  for (int i = 0; i < 300; ++i) {
+    ok += fv.predict(0.1f) == Status::ok ? 1 : 0;
+    ok += fv.fuse_airspeed(vn, q, 20.0f) == Status::ok ? 1 : 0;
+    ok += fv.fuse_sideslip(vn, q) == Status::ok ? 1 : 0;
+    ok += fv.fuse_angle_of_attack(vn, q, 0.05f) == Status::ok ? 1 : 0;
+  }
+  r.check(ok == 1200, "300 cycles accepted");
+  r.near(fv.vertical_wind(), -0.999583f, 1e-4f, "vertical wind -1.0 m/s");
+  r.near(fv.wind()(0), -4.97501f, 1e-3f, "wind north");
+  r.check(fv.fuse_angle_of_attack(vn, q, 0.9f) == Status::rejected_out_of_range, "alpha beyond pi/4");
 }
 
 }  // namespace leeway::selftest

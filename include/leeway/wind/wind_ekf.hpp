@@ -4,10 +4,14 @@
 // sideslip model beta = v_y / v_x of the relative air velocity in body axes. Built on
 // leeway::Ekf (Joseph form, symmetrization, variance caps, sigma gates). Initialized from
 // the first valid airspeed through the wind triangle, never from zero wind (PX4-ECL#399).
+// WindEkf<Scalar, true> adds the vertical wind w_d as a fourth state, observable through an
+// angle of attack (tan alpha = b_z / b_x, Lenschow's vane form): from a vane, or the trim
+// angle of attack as a synthetic reading; without one w_d is not observable (its variance grows).
 #pragma once
 
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "leeway/core/rotation.hpp"
 #include "leeway/core/scalar.hpp"
@@ -18,70 +22,101 @@
 
 namespace leeway {
 
-/// Airspeed measurement of the wind state: z = k |v_ground - (w_n, w_e, 0)|.
-/// dz/dw = -k (v_ground - w)_h^T / |v_ground - w|, dz/dk = |v_ground - w|.
-template <class Scalar>
-struct AirspeedModel {
-  static constexpr int size = 1;
-  Vector3<Scalar> ground_velocity = Vector3<Scalar>::Zero();  ///< NED [m/s]
-  Scalar variance{Scalar(1.96f)};                             ///< R [m^2/s^2]
+namespace detail {
+/// The air velocity relative to the aircraft, v_ground - w, in NED: w = (x0, x1, 0) for the
+/// 3-state filter, (x0, x1, x3) with the vertical wind state.
+template <class Scalar, int N>
+EIGEN_ALWAYS_INLINE Vector3<Scalar> relative_air(const Vector3<Scalar>& ground_velocity,
+                                                 const Vector<Scalar, N>& x) noexcept {
+  static_assert(N == 3 || N == 4, "wind state: (w_n, w_e, k) or (w_n, w_e, k, w_d)");
+  if constexpr (N == 4) {
+    return Vector3<Scalar>(ground_velocity(0) - x(0), ground_velocity(1) - x(1), ground_velocity(2) - x(3));
+  } else {
+    return Vector3<Scalar>(ground_velocity(0) - x(0), ground_velocity(1) - x(1), ground_velocity(2));
+  }
+}
 
-  Vector<Scalar, 1> measure(const Vector<Scalar, 3>& x, Eigen::Matrix<Scalar, 1, 3>& h) const noexcept {
-    const Vector3<Scalar> rel(ground_velocity(0) - x(0), ground_velocity(1) - x(1), ground_velocity(2));
-    const Scalar n = rel.norm();
-    const Scalar kn = x(2) / n;
-    h << -kn * rel(0), -kn * rel(1), n;
-    return Vector<Scalar, 1>(x(2) * n);
-  }
-  Vector<Scalar, 1> measure(const Vector<Scalar, 3>& x) const noexcept {
-    const Vector3<Scalar> rel(ground_velocity(0) - x(0), ground_velocity(1) - x(1), ground_velocity(2));
-    return Vector<Scalar, 1>(x(2) * rel.norm());
-  }
-  Eigen::Matrix<Scalar, 1, 3> jacobian(const Vector<Scalar, 3>& x) const noexcept {
-    Eigen::Matrix<Scalar, 1, 3> h;
-    (void)measure(x, h);
-    return h;
-  }
-  Eigen::Matrix<Scalar, 1, 1> noise() const noexcept { return Eigen::Matrix<Scalar, 1, 1>::Constant(variance); }
-};
-
-/// Sideslip of the wind state: beta = b_y / b_x with b = R^T (v_ground - (w_n, w_e, 0)), the
-/// small-angle form PX4 fuses. db/dw_n = -R^T e_n = -(row 0 of R)^T, db/dw_e = -(row 1 of R)^T.
-template <class Scalar>
-struct SideslipModel {
+/// A ratio b_c / b_x of the body-axis relative air velocity b = R^T (v_ground - w): c = 1 the
+/// small-angle sideslip PX4 fuses, c = 2 tan(angle of attack). Jacobian from db/dw_j = -R(j, :)^T
+/// (j = n, e, d): d(b_c / b_x)/dw_j = (-R(j, c) + (b_c / b_x) R(j, 0)) / b_x; d/dk = 0.
+template <class Scalar, int N, int C>
+struct BodyRatioModel {
   static constexpr int size = 1;
   Vector3<Scalar> ground_velocity = Vector3<Scalar>::Zero();  ///< NED [m/s]
   Matrix3<Scalar> body_to_ned = Matrix3<Scalar>::Identity();  ///< R
   Scalar variance{Scalar(0.0225f)};                           ///< R [rad^2]
 
-  Vector<Scalar, 1> measure(const Vector<Scalar, 3>& x, Eigen::Matrix<Scalar, 1, 3>& h) const noexcept {
-    const Vector3<Scalar> rel(ground_velocity(0) - x(0), ground_velocity(1) - x(1), ground_velocity(2));
-    const Vector3<Scalar> b = body_to_ned.transpose() * rel;
+  Vector<Scalar, 1> measure(const Vector<Scalar, N>& x, Eigen::Matrix<Scalar, 1, N>& h) const noexcept {
+    const Vector3<Scalar> b = body_to_ned.transpose() * relative_air(ground_velocity, x);
     const Scalar inv = Scalar(1) / b(0);
-    // d(b_y / b_x)/dw = (db_y b_x - b_y db_x) / b_x^2 with db/dw_j = -R(j, :)^T.
-    h(0, 0) = (-body_to_ned(0, 1) + b(1) * inv * body_to_ned(0, 0)) * inv;
-    h(0, 1) = (-body_to_ned(1, 1) + b(1) * inv * body_to_ned(1, 0)) * inv;
+    const Scalar ratio = b(C) * inv;
+    h(0, 0) = (-body_to_ned(0, C) + ratio * body_to_ned(0, 0)) * inv;
+    h(0, 1) = (-body_to_ned(1, C) + ratio * body_to_ned(1, 0)) * inv;
     h(0, 2) = Scalar(0);
-    return Vector<Scalar, 1>(b(1) * inv);
+    if constexpr (N == 4) h(0, 3) = (-body_to_ned(2, C) + ratio * body_to_ned(2, 0)) * inv;
+    return Vector<Scalar, 1>(ratio);
   }
-  Vector<Scalar, 1> measure(const Vector<Scalar, 3>& x) const noexcept {
-    Eigen::Matrix<Scalar, 1, 3> h;
+  Vector<Scalar, 1> measure(const Vector<Scalar, N>& x) const noexcept {
+    Eigen::Matrix<Scalar, 1, N> h;
     return measure(x, h);
   }
-  Eigen::Matrix<Scalar, 1, 3> jacobian(const Vector<Scalar, 3>& x) const noexcept {
-    Eigen::Matrix<Scalar, 1, 3> h;
+  Eigen::Matrix<Scalar, 1, N> jacobian(const Vector<Scalar, N>& x) const noexcept {
+    Eigen::Matrix<Scalar, 1, N> h;
+    (void)measure(x, h);
+    return h;
+  }
+  Eigen::Matrix<Scalar, 1, 1> noise() const noexcept { return Eigen::Matrix<Scalar, 1, 1>::Constant(variance); }
+};
+}  // namespace detail
+
+/// Airspeed measurement of the wind state: z = k |v_ground - w| (w_d = 0 for N = 3).
+/// dz/dw = -k (v_ground - w)^T / |v_ground - w|, dz/dk = |v_ground - w|.
+template <class Scalar, int N = 3>
+struct AirspeedModel {
+  static constexpr int size = 1;
+  Vector3<Scalar> ground_velocity = Vector3<Scalar>::Zero();  ///< NED [m/s]
+  Scalar variance{Scalar(1.96f)};                             ///< R [m^2/s^2]
+
+  Vector<Scalar, 1> measure(const Vector<Scalar, N>& x, Eigen::Matrix<Scalar, 1, N>& h) const noexcept {
+    const Vector3<Scalar> rel = detail::relative_air(ground_velocity, x);
+    const Scalar n = rel.norm();
+    const Scalar kn = x(2) / n;
+    h(0, 0) = -kn * rel(0);
+    h(0, 1) = -kn * rel(1);
+    h(0, 2) = n;
+    if constexpr (N == 4) h(0, 3) = -kn * rel(2);
+    return Vector<Scalar, 1>(x(2) * n);
+  }
+  Vector<Scalar, 1> measure(const Vector<Scalar, N>& x) const noexcept {
+    return Vector<Scalar, 1>(x(2) * detail::relative_air(ground_velocity, x).norm());
+  }
+  Eigen::Matrix<Scalar, 1, N> jacobian(const Vector<Scalar, N>& x) const noexcept {
+    Eigen::Matrix<Scalar, 1, N> h;
     (void)measure(x, h);
     return h;
   }
   Eigen::Matrix<Scalar, 1, 1> noise() const noexcept { return Eigen::Matrix<Scalar, 1, 1>::Constant(variance); }
 };
 
-/// Wind and airspeed-scale EKF from air data (3 states: w_n, w_e, k).
+/// Sideslip of the wind state: beta = b_y / b_x with b = R^T (v_ground - w), the small-angle
+/// form PX4 fuses.
+template <class Scalar, int N = 3>
+using SideslipModel = detail::BodyRatioModel<Scalar, N, 1>;
+
+/// Angle of attack of the wind state with vertical wind, as z = tan(alpha) = b_z / b_x with
+/// b = R^T (v_ground - w) (exact for a vane: alpha = atan2(b_z, b_x)).
 template <class Scalar>
+using AngleOfAttackModel = detail::BodyRatioModel<Scalar, 4, 2>;
+
+/// Wind and airspeed-scale EKF from air data: states (w_n, w_e, k), with VerticalWind
+/// (w_n, w_e, k, w_d).
+template <class Scalar, bool VerticalWind = false>
 class WindEkf {
  public:
-  using State = Vector<Scalar, 3>;
-  using Covariance = Eigen::Matrix<Scalar, 3, 3>;
+  /// Number of states: 3, or 4 with the vertical wind.
+  static constexpr int size = VerticalWind ? 4 : 3;
+  using State = Vector<Scalar, size>;
+  using Covariance = Eigen::Matrix<Scalar, size, size>;
 
   /// Parameters; defaults from PX4 v1.14 (airspeed_selector / wind_estimator parameters)
   /// where it has one.
@@ -105,6 +140,12 @@ class WindEkf {
     Scalar reinit_after{Scalar(5)};             ///< continuous airspeed rejection before re-init [s]
     Scalar frozen_after{Scalar(2)};             ///< bit-identical airspeed readings this long: fault [s]
     Scalar recover_after{Scalar(5)};            ///< consistent readings this long clear a fault [s]
+    // The vertical wind state (VerticalWind only; PX4 has no such state, so no PX4 default).
+    Scalar vertical_noise_density{Scalar(0.01f)};    ///< w_d random walk [m^2/s^3] (as the horizontal)
+    Scalar vertical_variance_max{Scalar(25)};        ///< cap [m^2/s^2] (as the horizontal)
+    Scalar initial_vertical_variance{Scalar(1)};     ///< w_d starts at 0 with sd 1 m/s [m^2/s^2]
+    Scalar aoa_variance{Scalar(0.0025f)};            ///< angle-of-attack reading, sd 0.05 rad [rad^2]
+    Scalar aoa_gate{Scalar(3)};                      ///< [sigma]
 
     bool valid() const noexcept {
       const bool pos = wind_noise_density >= Scalar(0) && scale_noise_density >= Scalar(0) &&
@@ -112,14 +153,17 @@ class WindEkf {
                        sideslip_gate > Scalar(0) && wind_variance_max > Scalar(0) && scale_variance_max > Scalar(0) &&
                        initial_scale_variance > Scalar(0) && initial_velocity_variance >= Scalar(0) &&
                        initial_heading_variance >= Scalar(0) && dt_max > Scalar(0) && reinit_after > Scalar(0) &&
-                       frozen_after > Scalar(0) && recover_after > Scalar(0);
+                       frozen_after > Scalar(0) && recover_after > Scalar(0) &&
+                       vertical_noise_density >= Scalar(0) && vertical_variance_max > Scalar(0) &&
+                       initial_vertical_variance > Scalar(0) && aoa_variance > Scalar(0) && aoa_gate > Scalar(0);
       const bool order = Scalar(0) < scale_min && scale_min < Scalar(1) && Scalar(1) < scale_max &&
                          Scalar(0) <= airspeed_min && airspeed_min < airspeed_max;
       return pos && order &&
              all_finite(wind_noise_density, scale_noise_density, airspeed_variance, sideslip_variance, airspeed_gate,
                         sideslip_gate, wind_variance_max, scale_variance_max, initial_scale_variance,
                         initial_velocity_variance, initial_heading_variance, airspeed_max, dt_max, reinit_after,
-                        frozen_after, recover_after);
+                        frozen_after, recover_after, vertical_noise_density, vertical_variance_max,
+                        initial_vertical_variance, aoa_variance, aoa_gate);
     }
   };
 
@@ -128,14 +172,17 @@ class WindEkf {
   /// Sets the parameters (kept when invalid: invalid_params).
   [[nodiscard]] Status set_params(const Params& p) noexcept {
     if (!p.valid()) return Status::invalid_params;
-    typename Ekf<Scalar, 3>::Params ep;
+    typename Ekf<Scalar, size>::Params ep;
     ep.dt_max = p.dt_max;
-    ep.bounds.variance_max = State(p.wind_variance_max, p.wind_variance_max, p.scale_variance_max);
+    ep.bounds.variance_max.template head<3>() = Vector3<Scalar>(p.wind_variance_max, p.wind_variance_max, p.scale_variance_max);
+    if constexpr (VerticalWind) ep.bounds.variance_max(3) = p.vertical_variance_max;
     if (ekf_.set_params(ep) != Status::ok) return Status::invalid_params;
     params_ = p;
-    process_.density = State(p.wind_noise_density, p.wind_noise_density, p.scale_noise_density);
+    process_.density.template head<3>() = Vector3<Scalar>(p.wind_noise_density, p.wind_noise_density, p.scale_noise_density);
+    if constexpr (VerticalWind) process_.density(3) = p.vertical_noise_density;
     airspeed_.variance = p.airspeed_variance;
     sideslip_.variance = p.sideslip_variance;
+    if constexpr (VerticalWind) aoa_.variance = p.aoa_variance;
     return Status::ok;
   }
   const Params& params() const noexcept { return params_; }
@@ -204,7 +251,7 @@ class WindEkf {
     }
     if (airspeed_fault_) {
       // Faulty sensor: do not fuse; clear after recover_after of readings that pass the gate.
-      Ekf<Scalar, 3> probe = ekf_;
+      Ekf<Scalar, size> probe = ekf_;
       if (probe.update(airspeed_, true_airspeed, gate) != Status::ok) consistent_since_ = time_;
       if (time_ - consistent_since_ < params_.recover_after) return Status::sensor_fault;
       airspeed_fault_ = false;
@@ -245,27 +292,41 @@ class WindEkf {
     if (!ekf_.initialized()) return Status::not_initialized;
     if (!detail::all_finite_fast(ground_velocity, attitude.coeffs(), beta)) return Status::rejected_non_finite;
     if (!(std::abs(beta) <= half_pi<Scalar>)) return Status::rejected_out_of_range;
-    const Scalar n2 = attitude.squaredNorm();
-    if (!(n2 > Scalar(1e-12f))) return Status::degenerate_geometry;
-    Quaternion<Scalar> q;
-    q.coeffs() = attitude.coeffs() * (Scalar(1) / std::sqrt(n2));
-    sideslip_.ground_velocity = ground_velocity;
-    sideslip_.body_to_ned = q.toRotationMatrix();
-    const State& x = ekf_.state();
-    const Vector3<Scalar> rel(ground_velocity(0) - x(0), ground_velocity(1) - x(1), ground_velocity(2));
-    const Scalar forward = sideslip_.body_to_ned.col(0).dot(rel);
-    if (!(forward > std::max(params_.airspeed_min, Scalar(1)))) return Status::not_observable;
-    const Status st = ekf_.update(sideslip_, beta, Gate<Scalar>::sigma(params_.sideslip_gate));
-    return st == Status::ok ? clamp_scale() : st;
+    return fuse_body_ratio(sideslip_, ground_velocity, attitude, beta, params_.sideslip_gate);
+  }
+
+  /// Fuses an angle of attack [rad] (a vane, or the trim angle of attack as a synthetic
+  /// reading) with the ground velocity and attitude: the measurement that makes the vertical
+  /// wind observable (VerticalWind only). Fused as tan(alpha) = b_z / b_x, exact for a vane.
+  /// Rejected, state unchanged: not_initialized, rejected_non_finite, rejected_out_of_range
+  /// (|alpha| > pi/4, outside any fixed-wing envelope), degenerate_geometry, not_observable
+  /// (relative air velocity not forward), rejected_gated (aoa_gate sigma).
+  template <bool V = VerticalWind, std::enable_if_t<V, int> = 0>
+  [[nodiscard]] Status fuse_angle_of_attack(const Vector3<Scalar>& ground_velocity, const Quaternion<Scalar>& attitude,
+                                            Scalar alpha) noexcept {
+    if (!ekf_.initialized()) return Status::not_initialized;
+    if (!detail::all_finite_fast(ground_velocity, attitude.coeffs(), alpha)) return Status::rejected_non_finite;
+    if (!(std::abs(alpha) <= half_pi<Scalar> * Scalar(0.5f))) return Status::rejected_out_of_range;
+    return fuse_body_ratio(aoa_, ground_velocity, attitude, std::tan(alpha), params_.aoa_gate);
   }
 
   /// True after the first valid airspeed.
   bool initialized() const noexcept { return ekf_.initialized(); }
   /// Wind (north, east) [m/s], blowing toward.
   Vector2<Scalar> wind() const noexcept { return ekf_.state().template head<2>(); }
+  /// Vertical wind w_d [m/s], NED down (VerticalWind only).
+  template <bool V = VerticalWind, std::enable_if_t<V, int> = 0>
+  Scalar vertical_wind() const noexcept {
+    return ekf_.state()(3);
+  }
+  /// Wind (north, east, down) [m/s]; the down component is 0 without the vertical wind state.
+  Vector3<Scalar> wind_ned() const noexcept {
+    const State& x = ekf_.state();
+    return Vector3<Scalar>(x(0), x(1), VerticalWind ? x(size - 1) : Scalar(0));
+  }
   /// Airspeed scale k (measured / true airspeed).
   Scalar scale() const noexcept { return ekf_.state()(2); }
-  /// Full state (w_n, w_e, k) and covariance.
+  /// Full state (w_n, w_e, k[, w_d]) and covariance.
   const State& state() const noexcept { return ekf_.state(); }
   const Covariance& covariance() const noexcept { return ekf_.covariance(); }
   /// Last innovation record (airspeed or sideslip, whichever was fused last).
@@ -292,7 +353,29 @@ class WindEkf {
         (Scalar(2) * params_.initial_heading_variance * true_tas * true_tas) * (t * t.transpose()) +
         params_.airspeed_variance * (d * d.transpose());
     p(2, 2) = params_.initial_scale_variance;
-    return ekf_.init(State(w(0), w(1), k), p);
+    State x = State::Zero();
+    x.template head<3>() = Vector3<Scalar>(w(0), w(1), k);
+    // The vertical wind starts at its climatological mean, 0: the first angle-of-attack
+    // readings correct it (an innovation of a few m/s passes the gate at this variance).
+    if constexpr (VerticalWind) p(3, 3) = params_.initial_vertical_variance;
+    return ekf_.init(x, p);
+  }
+
+  /// The shared tail of fuse_sideslip and fuse_angle_of_attack: attitude, observability
+  /// (relative air velocity forward), update of the ratio model with z, scale check.
+  template <class Model>
+  Status fuse_body_ratio(Model& model, const Vector3<Scalar>& ground_velocity, const Quaternion<Scalar>& attitude,
+                         Scalar z, Scalar gate_sigmas) noexcept {
+    const Scalar n2 = attitude.squaredNorm();
+    if (!(n2 > Scalar(1e-12f))) return Status::degenerate_geometry;
+    Quaternion<Scalar> q;
+    q.coeffs() = attitude.coeffs() * (Scalar(1) / std::sqrt(n2));
+    model.ground_velocity = ground_velocity;
+    model.body_to_ned = q.toRotationMatrix();
+    const Scalar forward = model.body_to_ned.col(0).dot(detail::relative_air(ground_velocity, ekf_.state()));
+    if (!(forward > std::max(params_.airspeed_min, Scalar(1)))) return Status::not_observable;
+    const Status st = ekf_.update(model, z, Gate<Scalar>::sigma(gate_sigmas));
+    return st == Status::ok ? clamp_scale() : st;
   }
 
   /// Re-initializes the scale (keeping the wind) when it leaves [scale_min, scale_max].
@@ -306,17 +389,24 @@ class WindEkf {
     // A near-singular wind block (a tiny airspeed variance) can round to a correlation a hair
     // above 1, which init() refuses: the update would stay applied under a rejection (found by
     // fuzz_wind_ekf). Held to the Cauchy-Schwarz bound, the re-initialization always succeeds.
-    const Scalar bound = std::sqrt(p(0, 0) * p(1, 1));
-    p(0, 1) = p(1, 0) = clamp(p(0, 1), -bound, bound);
-    const State x(ekf_.state()(0), ekf_.state()(1), Scalar(1));
+    for (int i = 0; i < size; ++i) {
+      for (int j = 0; j < i; ++j) {
+        const Scalar bound = std::sqrt(p(i, i) * p(j, j));
+        p(i, j) = p(j, i) = clamp(p(i, j), -bound, bound);
+      }
+    }
+    State x = ekf_.state();
+    x(2) = Scalar(1);
     return ekf_.init(x, p);
   }
 
-  Ekf<Scalar, 3> ekf_{};
+  Ekf<Scalar, size> ekf_{};
   Params params_{};
-  RandomWalk<Scalar, 3> process_{};
-  AirspeedModel<Scalar> airspeed_{};
-  SideslipModel<Scalar> sideslip_{};
+  RandomWalk<Scalar, size> process_{};
+  AirspeedModel<Scalar, size> airspeed_{};
+  SideslipModel<Scalar, size> sideslip_{};
+  struct NoModel {};
+  std::conditional_t<VerticalWind, AngleOfAttackModel<Scalar>, NoModel> aoa_{};
   Scalar time_{0};
   Scalar last_accept_{0};
   Scalar last_tas_{-1};
