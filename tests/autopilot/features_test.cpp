@@ -214,3 +214,22 @@ TEMPLATE_TEST_CASE("tracker without its paper form: rejects it, flies the engine
   CHECK(of.converged);
   CHECK((of.wind.template head<2>() - wind).norm() < S(0.5));
 }
+
+TEMPLATE_TEST_CASE("autopilot features: single-source, single-law selections compile and fly", "[autopilot]", float,
+                   double) {
+  using S = TestType;
+  // Every source alone with NPFG, against the full autopilot bit for bit (the oracle source is
+  // fed zero wind by the runner: it flies as none).
+  int ok = 0;
+  CHECK(differing_steps<S, AutopilotFeatures<WindSourceSet<WindSource::tracker_warm>, GuidanceLawSet<GuidanceLaw::npfg>>>(
+            GuidanceLaw::npfg, WindSource::tracker_warm, 300, ok) == 0);
+  CHECK(differing_steps<S, AutopilotFeatures<WindSourceSet<WindSource::tracker_engineered>, GuidanceLawSet<GuidanceLaw::l1>>>(
+            GuidanceLaw::l1, WindSource::tracker_engineered, 300, ok) == 0);
+  CHECK(differing_steps<S, AutopilotFeatures<WindSourceSet<WindSource::none>, GuidanceLawSet<GuidanceLaw::vector_field>>>(
+            GuidanceLaw::vector_field, WindSource::none, 300, ok) == 0);
+  CHECK(differing_steps<S, AutopilotFeatures<WindSourceSet<WindSource::oracle>, GuidanceLawSet<GuidanceLaw::npfg>>>(
+            GuidanceLaw::npfg, WindSource::oracle, 300, ok) == 0);
+  CHECK(differing_steps<S, AutopilotFeatures<WindSourceSet<WindSource::wind_ekf>, GuidanceLawSet<GuidanceLaw::l1>>>(
+            GuidanceLaw::l1, WindSource::wind_ekf, 300, ok) == 0);
+  CHECK(ok > 290);
+}

@@ -30,6 +30,14 @@
 #include "leeway/wind/spsa_wind_tracker.hpp"
 #include "leeway/wind/wind_ekf.hpp"
 
+// Keeps a stage of the step out of line (GCC, Clang) so that one stage's temporaries are not on
+// the stack while another stage runs: lowers the step's stack high-water mark on the MCU.
+#if defined(__GNUC__)
+#define LEEWAY_AUTOPILOT_NOINLINE __attribute__((noinline))
+#else
+#define LEEWAY_AUTOPILOT_NOINLINE
+#endif
+
 namespace leeway {
 
 /// The guidance law that turns the mission into a lateral command.
@@ -339,6 +347,16 @@ class Autopilot {
   /// mission, with nothing changed. Missing sensors are not errors: no GNSS dead-reckons,
   /// no airspeed flies the airspeed setpoint as airspeed.
   [[nodiscard]] Status step(const Readings& in, Scalar dt, Output& out) noexcept {
+    const Status checked = check_readings(in, dt);
+    if (checked != Status::ok) return checked;
+    // Two stages, each in its own stack frame: the wind source, then the rest.
+    wind_stage(in, dt, out);
+    return navigation_stage(in, dt, out);
+  }
+
+ private:
+  // The step's rejections (nothing changed), in a frame of their own.
+  LEEWAY_AUTOPILOT_NOINLINE Status check_readings(const Readings& in, Scalar dt) const noexcept {
     if (!all_finite(dt)) return Status::rejected_non_finite;
     if (!(dt > Scalar(0)) || dt > params_.max_dt) return Status::rejected_bad_dt;
     if (plan_.count <= 0) return Status::not_initialized;
@@ -359,27 +377,64 @@ class Autopilot {
     // "valid" airspeed would be flown as no airspeed, or dead-reckoned with).
     if (in.airspeed_valid && !(in.airspeed >= Scalar(0) && in.airspeed <= params_.max_airspeed))
       return Status::rejected_out_of_range;
+    return Status::ok;
+  }
 
+  // 1. Wind source. A source that also estimates the air data (the engineered tracker's
+  // airspeed scale, heading bias, or airspeed without a sensor) corrects them for the rest.
+  LEEWAY_AUTOPILOT_NOINLINE void wind_stage(const Readings& in, Scalar dt, Output& out) noexcept {
     const bool have_airspeed = in.airspeed_valid && in.airspeed > params_.min_airspeed;
     const Scalar measured_airspeed = have_airspeed ? in.airspeed : params_.cruise_airspeed;
-
-    // 1. Wind source. A source that also estimates the air data (the engineered tracker's
-    // airspeed scale, heading bias, or airspeed without a sensor) corrects them for the rest.
     ekf_fused_ = false;
+    // The WindEkf cycle of the wind_ekf and tracker_warm sources comes first in both; it runs
+    // from here, the shallowest point (its fusion is the deepest call chain of the step).
+    Status ekf_status = Status::not_observable;
+    if constexpr (Features::wind_ekf) {
+      if (params_.wind_source == WindSource::wind_ekf || params_.wind_source == WindSource::tracker_warm)
+        ekf_status = run_wind_ekf(in, dt);
+    }
     out.wind_status = update_wind(in, in.attitude.yaw, have_airspeed,
-                                  measured_airspeed * std::cos(in.attitude.pitch), dt);
+                                  measured_airspeed * std::cos(in.attitude.pitch), dt, ekf_status);
     out.wind = wind_;
     update_wind_diagnostics(out.wind_status);
+  }
+
+  // 2.-4. Position filter, mission progress, guidance and holds, on the wind stage's results.
+  LEEWAY_AUTOPILOT_NOINLINE Status navigation_stage(const Readings& in, Scalar dt, Output& out) noexcept {
+    const bool have_airspeed = in.airspeed_valid && in.airspeed > params_.min_airspeed;
     const Scalar heading = wrap_pi(in.attitude.yaw + heading_bias_);
     const Scalar airspeed = have_airspeed ? airspeed_scale_ * in.airspeed
                                           : (estimated_airspeed_ > Scalar(0) ? estimated_airspeed_ : params_.cruise_airspeed);
     const Scalar horizontal_airspeed = airspeed * std::cos(in.attitude.pitch);
+    if (!position_stage(in, dt, heading, horizontal_airspeed, out)) {
+      out.position_status = Status::not_initialized;
+      return Status::not_initialized;  // nothing to guide on before the first fix
+    }
+    const Vector2<Scalar> p = position_.position();
+    const Vector2<Scalar> v = position_.velocity();
 
-    // 2. Position filter: predict on air velocity + wind, correct with GNSS.
+    // 3. Mission progress.
+    advance_segment(p, dt);
+
+    // 4. Guidance and holds.
+    guidance_stage(in, dt, p, v, heading, horizontal_airspeed, out);
+    out.position = p;
+    out.velocity = v;
+    out.segment = segment_;
+    out.imaging = plan_.segments[segment_].imaging;
+    out.time_in_segment = time_in_segment_;
+    out.finished = finished_;
+    return Status::ok;
+  }
+
+  // 2. Position filter: predict on air velocity + wind, correct with GNSS. False while it has
+  // had no fix.
+  LEEWAY_AUTOPILOT_NOINLINE bool position_stage(const Readings& in, Scalar dt, Scalar heading,
+                                                Scalar horizontal_airspeed, Output& out) noexcept {
     const Vector2<Scalar> air = air_velocity(heading, horizontal_airspeed);
     const Vector2<Scalar> model_velocity = air + wind_.template head<2>();
     (void)position_.set_model_velocity(model_velocity);  // finite: readings and wind checked
-    if (position_.initialized()) (void)position_.predict(dt);
+    if (position_.initialized()) predict_position(dt);
     if (in.gnss_valid && in.gnss_fresh) {
       // The fix describes where the aircraft was gnss_age ago: carry it forward to now with the
       // fix's own velocity (PX4's EKF2 fuses on a delayed horizon instead; at a few hundred ms
@@ -394,17 +449,17 @@ class Autopilot {
       diag_.gnss_silence += dt;
     }
     diag_.gnss_gated = position_.rejected_fixes();
-    if (!position_.initialized()) {
-      out.position_status = Status::not_initialized;
-      return Status::not_initialized;  // nothing to guide on before the first fix
-    }
-    const Vector2<Scalar> p = position_.position();
-    const Vector2<Scalar> v = position_.velocity();
+    return position_.initialized();
+  }
 
-    // 3. Mission progress.
-    advance_segment(p, dt);
+  // The position filter's prediction, in a frame of its own (its 4 x 4 temporaries are not on
+  // the stack during the GNSS update).
+  LEEWAY_AUTOPILOT_NOINLINE void predict_position(Scalar dt) noexcept { (void)position_.predict(dt); }
 
-    // 4. Guidance and holds.
+  // 4. Guidance and holds: the commands into out.
+  LEEWAY_AUTOPILOT_NOINLINE void guidance_stage(const Readings& in, Scalar dt, const Vector2<Scalar>& p,
+                                                const Vector2<Scalar>& v, Scalar heading, Scalar horizontal_airspeed,
+                                                Output& out) noexcept {
     Scalar roll = roll_command_;
     Scalar airspeed_ref = params_.cruise_airspeed;
     out.guidance_status = guide(p, v, heading, horizontal_airspeed, dt, roll, airspeed_ref, out);
@@ -420,25 +475,24 @@ class Autopilot {
     out.roll = roll_command_;
     out.climb_rate = climb_command_;
     out.airspeed = airspeed_command_;
-    out.position = p;
-    out.velocity = v;
-    out.segment = segment_;
-    out.imaging = plan_.segments[segment_].imaging;
-    out.time_in_segment = time_in_segment_;
-    out.finished = finished_;
-    return Status::ok;
   }
 
- private:
   Status update_wind(const Readings& in, Scalar heading, bool have_airspeed, Scalar horizontal_airspeed,
-                     Scalar dt) noexcept {
-    const Status st = estimate_wind(in, heading, have_airspeed, horizontal_airspeed, dt);
+                     Scalar dt, Status ekf_status) noexcept {
+    const Status st = estimate_wind(in, heading, have_airspeed, horizontal_airspeed, dt, ekf_status);
     if (params_.wind_source != WindSource::tracker_paper) guidance_wind_ = wind_;
     return st;
   }
 
-  Status estimate_wind(const Readings& in, Scalar heading, bool have_airspeed, Scalar horizontal_airspeed,
-                       Scalar dt) noexcept {
+  // The chosen wind source; ekf_status: what the WindEkf cycle (run before, for wind_ekf and
+  // tracker_warm) returned.
+  LEEWAY_AUTOPILOT_NOINLINE Status estimate_wind(const Readings& in, Scalar heading, bool have_airspeed,
+                                                Scalar horizontal_airspeed, Scalar dt, Status ekf_status) noexcept {
+    (void)heading;  // unused when no compiled-in source needs them
+    (void)have_airspeed;
+    (void)horizontal_airspeed;
+    (void)dt;
+    (void)ekf_status;
     switch (params_.wind_source) {
       case WindSource::none:
         wind_.setZero();
@@ -448,24 +502,12 @@ class Autopilot {
         return Status::ok;
       case WindSource::triangle:
         if constexpr (Features::has(WindSource::triangle)) {
-          if (!have_airspeed || !in.attitude_valid) return Status::not_observable;
-          if (!in.gnss_valid || !in.gnss_fresh) return Status::not_observable;
-          const Vector2<Scalar> raw = wind_from_triangle(Vector2<Scalar>(in.gnss_velocity.template head<2>()),
-                                                         heading, horizontal_airspeed);
-          if (!triangle_started_) {
-            wind_.template head<2>() = raw;
-            triangle_started_ = true;
-          } else {
-            const Scalar k = dt / (params_.triangle_time_constant + dt);
-            wind_.template head<2>() += k * (raw - wind_.template head<2>());
-          }
-          wind_(2) = Scalar(0);
-          return Status::ok;
+          return wind_from_triangle_source(in, heading, have_airspeed, horizontal_airspeed, dt);
         }
         break;
       case WindSource::wind_ekf:
         if constexpr (Features::has(WindSource::wind_ekf)) {
-          const Status st = run_wind_ekf(in, dt);
+          const Status st = ekf_status;
           if (wind_ekf_.initialized()) {
             wind_ << wind_ekf_.wind(), Scalar(0);
             airspeed_scale_ = wind_ekf_.scale() > Scalar(0) ? Scalar(1) / wind_ekf_.scale() : Scalar(1);
@@ -492,63 +534,91 @@ class Autopilot {
       case WindSource::tracker_engineered:
       case WindSource::tracker_warm:
         if constexpr (Features::tracker) {
-          if constexpr (Features::has(WindSource::tracker_warm)) {
-            if (params_.wind_source == WindSource::tracker_warm) (void)run_wind_ekf(in, dt);
-          }
-          TrackerReadings<Scalar> tr;
-          tr.attitude = in.attitude;
-          tr.attitude_valid = in.attitude_valid;
-          if (position_.initialized()) {
-            tr.position << position_.position(), in.gnss_position(2);
-          } else {
-            tr.position = in.gnss_position;
-          }
-          tr.gnss_velocity = in.gnss_velocity;
-          tr.gnss_valid = in.gnss_valid;
-          tr.gnss_fresh = in.gnss_fresh;
-          tr.airspeed = in.airspeed;
-          tr.airspeed_valid = have_airspeed;
-          const SurveySegment<Scalar>& s = plan_.segments[segment_];
-          tr.on_leg = s.kind == SurveySegment<Scalar>::Kind::line;
-          tr.leg_start = s.kind == SurveySegment<Scalar>::Kind::line ? s.line.a : s.start();
-          tr.leg_end = s.kind == SurveySegment<Scalar>::Kind::line ? s.line.b : s.end();
-          tr.wanted_course = last_course_command_;
-          tr.target_altitude = params_.altitude;
-          tr.air_climb_rate = climb_command_;
-          TrackerOutput<Scalar> to;
-          const Status st = tracker_.step(tr, dt, to);
-          if (st == Status::rejected_non_finite || st == Status::rejected_bad_dt) return st;
-          tracker_pitot_fault_ = to.pitot_fault;
-          wind_ = to.wind;
-          guidance_wind_ = to.control;
-          if (params_.wind_source != WindSource::tracker_paper) {
-            airspeed_scale_ = to.airspeed_scale;
-            heading_bias_ = to.heading_bias;
-            estimated_airspeed_ = to.airspeed;
-          }
-          if constexpr (Features::has(WindSource::tracker_warm)) {
-            if (params_.wind_source == WindSource::tracker_warm && !to.converged && wind_ekf_.initialized()) {
-              // Until the tracker's window can estimate, fly the WindEkf's wind and start the
-              // tracker from it.
-              wind_ << wind_ekf_.wind(), Scalar(0);
-              guidance_wind_ = wind_;
-              (void)tracker_.warm_start(wind_);
-            }
-          }
-          return st;
+          return wind_from_tracker(in, have_airspeed, dt);
         }
         break;
     }
     return Status::not_compiled_in;  // unreachable: set_params accepts compiled-in sources only
   }
 
+  // The low-passed 2-D triangle, in a frame of its own (off the tracker's call chain).
+  LEEWAY_AUTOPILOT_NOINLINE Status wind_from_triangle_source(const Readings& in, Scalar heading, bool have_airspeed,
+                                                             Scalar horizontal_airspeed, Scalar dt) noexcept {
+    if (!have_airspeed || !in.attitude_valid) return Status::not_observable;
+    if (!in.gnss_valid || !in.gnss_fresh) return Status::not_observable;
+    const Vector2<Scalar> raw =
+        wind_from_triangle(Vector2<Scalar>(in.gnss_velocity.template head<2>()), heading, horizontal_airspeed);
+    if (!triangle_started_) {
+      wind_.template head<2>() = raw;
+      triangle_started_ = true;
+    } else {
+      const Scalar k = dt / (params_.triangle_time_constant + dt);
+      wind_.template head<2>() += k * (raw - wind_.template head<2>());
+    }
+    wind_(2) = Scalar(0);
+    return Status::ok;
+  }
+
+  // The tracker sources (after the WindEkf cycle for tracker_warm: wind_stage), in a frame of their own.
+  LEEWAY_AUTOPILOT_NOINLINE Status wind_from_tracker(const Readings& in, bool have_airspeed, Scalar dt) noexcept {
+    TrackerReadings<Scalar> tr;
+    tr.attitude = in.attitude;
+    tr.attitude_valid = in.attitude_valid;
+    if (position_.initialized()) {
+      tr.position << position_.position(), in.gnss_position(2);
+    } else {
+      tr.position = in.gnss_position;
+    }
+    tr.gnss_velocity = in.gnss_velocity;
+    tr.gnss_valid = in.gnss_valid;
+    tr.gnss_fresh = in.gnss_fresh;
+    tr.airspeed = in.airspeed;
+    tr.airspeed_valid = have_airspeed;
+    const SurveySegment<Scalar>& s = plan_.segments[segment_];
+    tr.on_leg = s.kind == SurveySegment<Scalar>::Kind::line;
+    tr.leg_start = s.kind == SurveySegment<Scalar>::Kind::line ? s.line.a : s.start();
+    tr.leg_end = s.kind == SurveySegment<Scalar>::Kind::line ? s.line.b : s.end();
+    tr.wanted_course = last_course_command_;
+    tr.target_altitude = params_.altitude;
+    tr.air_climb_rate = climb_command_;
+    TrackerOutput<Scalar> to;
+    const Status st = tracker_.step(tr, dt, to);
+    if (st == Status::rejected_non_finite || st == Status::rejected_bad_dt) return st;
+    tracker_pitot_fault_ = to.pitot_fault;
+    wind_ = to.wind;
+    guidance_wind_ = to.control;
+    if (params_.wind_source != WindSource::tracker_paper) {
+      airspeed_scale_ = to.airspeed_scale;
+      heading_bias_ = to.heading_bias;
+      estimated_airspeed_ = to.airspeed;
+    }
+    if constexpr (Features::has(WindSource::tracker_warm)) {
+      if (params_.wind_source == WindSource::tracker_warm && !to.converged && wind_ekf_.initialized()) {
+        // Until the tracker's window can estimate, fly the WindEkf's wind and start the
+        // tracker from it.
+        wind_ << wind_ekf_.wind(), Scalar(0);
+        guidance_wind_ = wind_;
+        (void)tracker_.warm_start(wind_);
+      }
+    }
+    return st;
+  }
+
+  // quat_from_euler out of line: its temporaries are not on the stack during the fusions.
+  static LEEWAY_AUTOPILOT_NOINLINE Quaternion<Scalar> attitude_quaternion(const Euler<Scalar>& e) noexcept {
+    return quat_from_euler(e);
+  }
+
+  // The WindEkf prediction out of line, for the same reason.
+  LEEWAY_AUTOPILOT_NOINLINE void predict_wind_ekf(Scalar dt) noexcept { (void)wind_ekf_.predict(dt); }
+
   // The WindEkf cycle, as PX4's wind estimator runs it: predict, then fuse the true airspeed
   // and a synthetic zero sideslip on each fresh GNSS fix.
   Status run_wind_ekf(const Readings& in, Scalar dt) noexcept {
-    if (wind_ekf_.initialized()) (void)wind_ekf_.predict(dt);
+    if (wind_ekf_.initialized()) predict_wind_ekf(dt);
     if (!in.gnss_valid || !in.gnss_fresh || !in.attitude_valid) return Status::not_observable;
     if (!in.airspeed_valid) return Status::not_observable;
-    const Quaternion<Scalar> q = quat_from_euler(in.attitude);
+    const Quaternion<Scalar> q = attitude_quaternion(in.attitude);
     const Status a = wind_ekf_.fuse_airspeed(in.gnss_velocity, q, in.airspeed);
     ekf_fused_ = true;
     diag_.airspeed = a;
