@@ -46,6 +46,10 @@ file(GLOB selftest_checks CONFIGURE_DEPENDS "${selftest_dir}/checks_*.cpp")
 leeway_mcu_executable(leeway_selftest selftest_main.cpp ${selftest_checks})
 leeway_mcu_executable(leeway_firmware firmware.cpp)
 leeway_mcu_executable(leeway_step_only step_only.cpp)
+# The same program with the same set-up (autopilot, plan, set_params, set_mission) but no step:
+# step_only minus this is the code of the 10 Hz step.
+leeway_mcu_executable(leeway_step_setup step_only.cpp)
+target_compile_definitions(leeway_step_setup PRIVATE LEEWAY_STEP_SETUP_ONLY)
 leeway_mcu_executable(leeway_baseline baseline.cpp)
 # One ELF per block of the step (block_size.cpp, LEEWAY_BLOCK = index + 1), for the per-block rows.
 set(leeway_mcu_blocks triangle wind_ekf tracker gnss_only position_filter npfg holds)
@@ -65,7 +69,7 @@ find_program(LEEWAY_TIMEOUT timeout)
 if(NOT LEEWAY_QEMU OR NOT LEEWAY_TIMEOUT)
   message(FATAL_ERROR "the mcu build runs its programs in qemu-system-arm under timeout: install qemu-system-arm")
 endif()
-foreach(prog leeway_selftest leeway_firmware leeway_step_only leeway_block_wind_ekf leeway_block_tracker
+foreach(prog leeway_selftest leeway_firmware leeway_step_only leeway_step_setup leeway_block_wind_ekf leeway_block_tracker
              leeway_block_gnss_only leeway_block_position_filter leeway_block_npfg leeway_block_holds
              leeway_block_triangle)
   add_test(NAME "mcu: ${prog} in qemu"
@@ -78,13 +82,14 @@ endforeach()
 add_custom_target(mcu_report
   COMMAND ${CMAKE_COMMAND}
     -DFIRMWARE=$<TARGET_FILE:leeway_firmware> -DSELFTEST=$<TARGET_FILE:leeway_selftest>
-    -DSTEP_ONLY=$<TARGET_FILE:leeway_step_only> -DBASELINE=$<TARGET_FILE:leeway_baseline>
+    -DSTEP_ONLY=$<TARGET_FILE:leeway_step_only> -DSTEP_SETUP=$<TARGET_FILE:leeway_step_setup>
+    -DBASELINE=$<TARGET_FILE:leeway_baseline>
     "-DBLOCKS=${leeway_mcu_block_elfs}"
-    -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM} -DTIMEOUT=${LEEWAY_TIMEOUT} -DQEMU=${LEEWAY_QEMU}
+    -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM} -DOBJDUMP=${CMAKE_OBJDUMP} -DTIMEOUT=${LEEWAY_TIMEOUT} -DQEMU=${LEEWAY_QEMU}
     -DOBJ_DIR=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/leeway_step_only.dir
     -DOUT=${PROJECT_BINARY_DIR}/mcu_report.md
     -P ${PROJECT_SOURCE_DIR}/cmake/LeewayMcuReport.cmake
-  DEPENDS leeway_firmware leeway_selftest leeway_step_only leeway_baseline
+  DEPENDS leeway_firmware leeway_selftest leeway_step_only leeway_step_setup leeway_baseline
           leeway_block_triangle leeway_block_wind_ekf leeway_block_tracker leeway_block_gnss_only
           leeway_block_position_filter leeway_block_npfg leeway_block_holds
   USES_TERMINAL

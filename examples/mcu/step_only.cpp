@@ -1,8 +1,13 @@
 // The complete 10 Hz step alone, for the size and stack table: an ELF whose loop calls only
-// the autopilot step (NPFG, engineered SPSA tracker warm-started from the WindEkf, which runs
-// too; position filter; heading and altitude holds) on synthetic readings of a level orbit in
-// a steady wind. baseline.cpp is the same program without the step: the difference of their
-// text is the step's code, libm included.
+// the autopilot step on synthetic readings of a level orbit in a steady wind. The autopilot
+// compiles in exactly the blocks of the list (AutopilotFeatures): wind sources
+// triangle, WindEkf and the warm-started engineered SPSA tracker (which runs the WindEkf),
+// guidance NPFG; plus what the step always runs: the position filter, the roll stage and the
+// altitude hold. It flies the tracker_warm source with NPFG.
+// Built twice: leeway_step_only.elf, and leeway_step_setup.elf with LEEWAY_STEP_SETUP_ONLY,
+// the same program (same global autopilot, plan_survey, set_params, set_mission, loop over
+// the readings) without the step call: the difference of their text is exactly the code the
+// 10 Hz step pulls in, libm included.
 #include <cmath>
 
 #include "board.hpp"
@@ -12,26 +17,41 @@
 
 namespace {
 using S = float;
-leeway::Autopilot<S, 16> g_pilot;
+using Features = leeway::AutopilotFeatures<
+    leeway::WindSourceSet<leeway::WindSource::triangle, leeway::WindSource::wind_ekf, leeway::WindSource::tracker_warm>,
+    leeway::GuidanceLawSet<leeway::GuidanceLaw::npfg>>;
+using Pilot = leeway::Autopilot<S, 16, Features>;
+Pilot g_pilot;
 leeway::SurveyPlan<S, 16> g_plan;
 }  // namespace
 
+#ifndef LEEWAY_STEP_SETUP_ONLY
 extern "C" __attribute__((noinline)) leeway::Status leeway_step_10hz(const leeway::AutopilotReadings<S>& in,
                                                                     leeway::AutopilotOutput<S>& out) {
   return g_pilot.step(in, S(0.1), out);
 }
+#endif
 
 extern "C" int app_main() {
   using namespace leeway;
   leeway::mcu::write("leeway step-only firmware (float)\n");
   SurveyParams<S> sp;
   if (plan_survey_rectangle<S, 16>(Vector2<S>(S(0), S(0)), S(600), S(240), sp, g_plan) != Status::ok) return 1;
-  Autopilot<S, 16>::Params ap;
+  Pilot::Params ap;
   ap.guidance = GuidanceLaw::npfg;
   ap.wind_source = WindSource::tracker_warm;
   if (g_pilot.set_params(ap) != Status::ok || g_pilot.set_mission(g_plan) != Status::ok) return 1;
   mcu::SyntheticFlight flight;
   AutopilotOutput<S> out;
+  char buf[16];
+#ifdef LEEWAY_STEP_SETUP_ONLY
+  // The same readings, not flown: their sum keeps the loop.
+  float sum = 0.0f;
+  for (int k = 0; k < 1200; ++k) sum += flight.next().gnss_velocity(0);
+  mcu::write(selftest::format_float(buf, sum + out.roll));
+  mcu::write("\n1 passed, 0 failed\n");
+  return 0;
+#else
   std::uintptr_t used_max = 0;
   int ok_steps = 0;
   for (int k = 0; k < 1200; ++k) {
@@ -42,7 +62,6 @@ extern "C" int app_main() {
     const std::uintptr_t used = sp_at_call - mcu::stack_low_water();
     if (used > used_max) used_max = used;
   }
-  char buf[16];
   mcu::write("stack high-water of the 10 Hz step: ");
   mcu::write(selftest::format_int(buf, static_cast<long>(used_max)));
   mcu::write(" bytes\n");
@@ -54,4 +73,5 @@ extern "C" int app_main() {
   const bool pass = ok_steps > 1100 && err < 0.5f;
   mcu::write(pass ? "1 passed, 0 failed\n" : "0 passed, 1 failed\n");
   return pass ? 0 : 1;
+#endif
 }
