@@ -619,16 +619,20 @@ class Spsa {
       set_point_();
       return Status::ok;
     }
-    if (stage_ == Stage::candidate) return finish_step_(y);
-    if (stage_ == Stage::plus_tilde) {
-      y_plus_tilde_ = y;
-      stage_ = Stage::minus_tilde;
-      point_ = theta_ - pert_ + pert_tilde_;
-      if (bounded_) point_ = point_.cwiseMax(p_.lower).cwiseMin(p_.upper);
-      return Status::ok;
+    if constexpr (SecondOrder) {
+      if (stage_ == Stage::candidate) return finish_step_(y);
+      if (stage_ == Stage::plus_tilde) {
+        y_plus_tilde_ = y;
+        stage_ = Stage::minus_tilde;
+        point_ = theta_ - pert_ + pert_tilde_;
+        if (bounded_) point_ = point_.cwiseMax(p_.lower).cwiseMin(p_.upper);
+        return Status::ok;
+      }
+      add_hessian_(y);  // Stage::minus_tilde
+      return end_average_();
+    } else {
+      return finish_step_(y);  // Stage::candidate, the only other stage of first order
     }
-    add_hessian_(y);  // Stage::minus_tilde
-    return end_average_();
   }
 
   bool clipping_() const noexcept { return p_.max_step < std::numeric_limits<Scalar>::infinity(); }
