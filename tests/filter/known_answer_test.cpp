@@ -257,6 +257,41 @@ TEMPLATE_TEST_CASE("Gate::checked_threshold is threshold() for a valid gate and 
   CHECK(Gate<S>::none().checked_threshold(2) == inf);
 }
 
+TEMPLATE_TEST_CASE("Ekf::test_gate answers what update() answers, and changes nothing", "[filter][gating]", float,
+                   double) {
+  using S = TestType;
+  const S nan = std::numeric_limits<S>::quiet_NaN();
+  const Gate<S> gates[] = {Gate<S>::none(), Gate<S>::sigma(S(1)), Gate<S>::sigma(S(3)),
+                           Gate<S>::chi_square(Confidence::p99), Gate<S>::sigma(S(0))};
+  Ekf<S, 2> uninitialized;
+  CHECK(uninitialized.test_gate(PositionMeasurement<S>{}, S(1), gates[1]) == Status::not_initialized);
+  Pcg32 g(21u);
+  int counts[3] = {0, 0, 0};  // ok, rejected_gated, other
+  for (int trial = 0; trial < 400; ++trial) {
+    Ekf<S, 2> f;
+    const S sd = uniform(g, S(0.1), S(3));
+    Eigen::Matrix<S, 2, 2> p0;
+    p0 << sd * sd, S(0.3) * sd, S(0.3) * sd, S(1);
+    REQUIRE(f.init(Vector<S, 2>(uniform(g, S(-5), S(5)), S(1)), p0) == Status::ok);
+    const PositionMeasurement<S> m{trial % 50 == 0 ? S(-10) : uniform(g, S(0.01), S(2))};  // R < 0: S can be <= 0
+    const S z = trial % 37 == 0 ? nan : f.state()(0) + normal(g, S(0), S(3));
+    const Gate<S>& gate = gates[trial % 5];
+    const Ekf<S, 2> before = f;
+    Status verdict = Status::ok;
+    REQUIRE_NO_ALLOCATION({ verdict = f.test_gate(m, z, gate); });
+    CHECK(f.state() == before.state());
+    CHECK(f.covariance() == before.covariance());
+    CHECK(f.last_innovation().status == before.last_innovation().status);
+    Ekf<S, 2> copy = f;
+    CHECK(verdict == copy.update(m, z, gate));
+    ++counts[verdict == Status::ok ? 0 : verdict == Status::rejected_gated ? 1 : 2];
+  }
+  // Every branch was taken: accepted, gated, and the other rejections.
+  CHECK(counts[0] > 50);
+  CHECK(counts[1] > 50);
+  CHECK(counts[2] > 50);
+}
+
 TEMPLATE_TEST_CASE("the random-walk prediction (x unchanged, diagonal in place) equals F P F^T + Q bit for bit",
                    "[filter][models]", float, double) {
   using S = TestType;

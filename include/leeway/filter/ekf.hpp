@@ -84,13 +84,11 @@ class Ekf : public detail::FilterCore<Scalar, Nx> {
   [[nodiscard]] Status update(const M& model, const Vector<Scalar, M::size>& z,
                               const Gate<Scalar>& gate = Gate<Scalar>::none()) noexcept {
     constexpr int Nz = M::size;
-    if (!this->initialized_) return Status::not_initialized;
-    if (!detail::finite_fast(z)) return Status::rejected_non_finite;
+    Vector<Scalar, Nz> y;
     Eigen::Matrix<Scalar, Nz, Nx> h;
-    const Vector<Scalar, Nz> z_pred = detail::measure_and_jacobian(model, this->x_, h);
-    const Eigen::Matrix<Scalar, Nz, Nz> r = model.noise();
-    if (!detail::all_finite_fast(z_pred, h, r)) return Status::rejected_non_finite;
-    const Vector<Scalar, Nz> y = detail::residual(model, z, z_pred);
+    Eigen::Matrix<Scalar, Nz, Nz> r;
+    const Status ls = linearize(model, z, y, h, r);
+    if (ls != Status::ok) return ls;
     return this->template fuse<Nz>(y, h, r, gate);
   }
 
@@ -100,7 +98,36 @@ class Ekf : public detail::FilterCore<Scalar, Nx> {
     return update(model, Vector<Scalar, 1>::Constant(z), gate);
   }
 
+  /// What update() would answer a scalar measurement up to its gate, without changing the
+  /// filter or its innovation record: ok when z passes the gate; not_initialized,
+  /// rejected_non_finite, invalid_params, numerically_singular, rejected_gated as update().
+  /// (A fault monitor tests readings it does not fuse with this, instead of a copy of the filter.)
+  template <class M, std::enable_if_t<M::size == 1, int> = 0>
+  [[nodiscard]] Status test_gate(const M& model, Scalar z, const Gate<Scalar>& gate) const noexcept {
+    Vector<Scalar, 1> y;
+    Eigen::Matrix<Scalar, 1, Nx> h;
+    Eigen::Matrix<Scalar, 1, 1> r;
+    const Status ls = linearize(model, Vector<Scalar, 1>::Constant(z), y, h, r);
+    if (ls != Status::ok) return ls;
+    return this->test_scalar(y(0), h, r(0, 0), gate);
+  }
+
  private:
+  /// Residual y = z - h(x), Jacobian H and noise R of a measurement at the current state:
+  /// not_initialized, rejected_non_finite (z, h(x), H or R), or ok.
+  template <class M>
+  EIGEN_ALWAYS_INLINE Status linearize(const M& model, const Vector<Scalar, M::size>& z, Vector<Scalar, M::size>& y,
+                                       Eigen::Matrix<Scalar, M::size, Nx>& h,
+                                       Eigen::Matrix<Scalar, M::size, M::size>& r) const noexcept {
+    if (!this->initialized_) return Status::not_initialized;
+    if (!detail::finite_fast(z)) return Status::rejected_non_finite;
+    const Vector<Scalar, M::size> z_pred = detail::measure_and_jacobian(model, this->x_, h);
+    r = model.noise();
+    if (!detail::all_finite_fast(z_pred, h, r)) return Status::rejected_non_finite;
+    y = detail::residual(model, z, z_pred);
+    return Status::ok;
+  }
+
   Params params_{};
 };
 

@@ -225,22 +225,13 @@ class FilterCore {
   /// (I - k h) P (I - k h)^T + k r k^T = P - k b^T - b k^T + s k k^T,
   /// evaluated on the lower triangle and mirrored, so P+ is exactly symmetric by construction.
   Status fuse_scalar(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r, const Gate<Scalar>& gate) noexcept {
-    // A gate that fails Gate::valid() (sigma <= 0, NaN or infinite, an unknown level) would
-    // silently gate with a threshold nobody chose: rejected before anything is recorded.
-    const Scalar threshold = gate.checked_threshold(1);
-    if (threshold != threshold) return Status::invalid_params;
     StateVector b;
-    times_row<0>(b, h);
-    const Scalar s = r + h.dot(b);
-    if (!(s > Scalar(0) && s < std::numeric_limits<Scalar>::infinity())) {
-      record_scalar(y, s, std::numeric_limits<Scalar>::quiet_NaN(), threshold, Status::numerically_singular);
-      return Status::numerically_singular;
-    }
-    const Scalar s_inv = Scalar(1) / s;
-    const Scalar nis = y * y * s_inv;
-    if (!(nis <= threshold)) {
-      record_scalar(y, s, nis, threshold, Status::rejected_gated);
-      return Status::rejected_gated;
+    Scalar s{0}, s_inv{0}, nis{0}, threshold{0};
+    const Status gs = scalar_innovation(y, h, r, gate, b, s, s_inv, nis, threshold);
+    if (gs != Status::ok) {
+      // An invalid gate is rejected before anything is recorded.
+      if (gs != Status::invalid_params) record_scalar(y, s, nis, threshold, gs);
+      return gs;
     }
     const StateVector k = b * s_inv;
     const StateVector x = x_ + k * y;
@@ -256,6 +247,34 @@ class FilterCore {
     p_ = p;
     record_scalar(y, s, nis, threshold, Status::ok);
     return Status::ok;
+  }
+
+  /// The verdict of fuse_scalar up to its gate, with nothing changed and nothing recorded:
+  /// invalid_params, numerically_singular, rejected_gated or ok (the measurement passes).
+  Status test_scalar(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r, const Gate<Scalar>& gate) const noexcept {
+    StateVector b;
+    Scalar s{0}, s_inv{0}, nis{0}, threshold{0};
+    return scalar_innovation(y, h, r, gate, b, s, s_inv, nis, threshold);
+  }
+
+  /// fuse_scalar up to its gate: b = P h^T, s = h b + r, 1 / s, NIS = y^2 / s and the gate's
+  /// threshold. invalid_params for a gate that fails Gate::valid() (it would silently gate with
+  /// a threshold nobody chose); numerically_singular for s not positive and finite (NIS NaN);
+  /// rejected_gated; ok.
+  EIGEN_ALWAYS_INLINE Status scalar_innovation(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r,
+                                               const Gate<Scalar>& gate, StateVector& b, Scalar& s, Scalar& s_inv,
+                                               Scalar& nis, Scalar& threshold) const noexcept {
+    threshold = gate.checked_threshold(1);
+    if (threshold != threshold) return Status::invalid_params;
+    times_row<0>(b, h);
+    s = r + h.dot(b);
+    if (!(s > Scalar(0) && s < std::numeric_limits<Scalar>::infinity())) {
+      nis = std::numeric_limits<Scalar>::quiet_NaN();
+      return Status::numerically_singular;
+    }
+    s_inv = Scalar(1) / s;
+    nis = y * y * s_inv;
+    return nis <= threshold ? Status::ok : Status::rejected_gated;
   }
 
   /// b = P h^T, row by row, unrolled at compile time (inline: an outlined Eigen product here

@@ -251,8 +251,7 @@ class WindEkf {
     }
     if (airspeed_fault_) {
       // Faulty sensor: do not fuse; clear after recover_after of readings that pass the gate.
-      Ekf<Scalar, size> probe = ekf_;
-      if (probe.update(airspeed_, true_airspeed, gate) != Status::ok) consistent_since_ = time_;
+      if (ekf_.test_gate(airspeed_, true_airspeed, gate) != Status::ok) consistent_since_ = time_;
       if (time_ - consistent_since_ < params_.recover_after) return Status::sensor_fault;
       airspeed_fault_ = false;
       reinit_in_stretch_ = false;
