@@ -56,7 +56,7 @@ struct Block {
   Vector2<S> result() const { return ekf.wind(); }
 #elif LEEWAY_BLOCK == 3
   static constexpr const char* name = "SPSA wind tracker (engineered)";
-  SpsaWindTracker<S> tracker;
+  SpsaWindTracker<S, 64, false> tracker;  // as the step-only firmware: no paper form compiled in
   TrackerOutput<S> out;
   bool step(const AutopilotReadings<S>& in) {
     TrackerReadings<S> r;
