@@ -89,6 +89,41 @@ TEMPLATE_TEST_CASE("WindEkf: initialized from the first airspeed through the tri
   CHECK(f.covariance()(1, 1) == Approx(6.73).epsilon(1e-5));
 }
 
+TEMPLATE_TEST_CASE("WindEkf: the initial covariance is the triangle's J Sigma J^T at any heading", "[wind][wind_ekf]",
+                   float, double) {
+  using S = TestType;
+  // Reference: the Jacobian of w = wind_from_airspeed(v, psi, V) by central differences, and
+  // Sigma = diag(var_v, var_v, 2 var_psi (heading and sideslip), var_V).
+  const typename WindEkf<S>::Params prm;
+  for (const double yaw : {0.7, -2.3, 3.0}) {
+    const Vector3<S> vg(S(16), S(-5), S(0));
+    const S tas = S(18);
+    WindEkf<S> f;
+    REQUIRE(f.init(vg, quat_from_euler(Euler<S>{S(0), S(0), S(yaw)}), tas) == Status::ok);
+    auto w_of = [&](double vn, double ve, double psi, double v) {
+      Vector2<double> w;
+      REQUIRE(wind_from_airspeed(Vector2<double>(vn, ve), psi, v, w) == Status::ok);
+      return w;
+    };
+    const double x0[4] = {16.0, -5.0, yaw, 18.0};
+    Eigen::Matrix<double, 2, 4> j;
+    for (int c = 0; c < 4; ++c) {
+      double xp[4] = {x0[0], x0[1], x0[2], x0[3]}, xm[4] = {x0[0], x0[1], x0[2], x0[3]};
+      xp[c] += 1e-6;
+      xm[c] -= 1e-6;
+      j.col(c) = (w_of(xp[0], xp[1], xp[2], xp[3]) - w_of(xm[0], xm[1], xm[2], xm[3])) / 2e-6;
+    }
+    const Eigen::Vector4d sigma(double(prm.initial_velocity_variance), double(prm.initial_velocity_variance),
+                                2.0 * double(prm.initial_heading_variance), double(prm.airspeed_variance));
+    const Eigen::Matrix2d ref = j * sigma.asDiagonal() * j.transpose();
+    INFO("yaw " << yaw);
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c) CHECK(double(f.covariance()(r, c)) == Approx(ref(r, c)).margin(1e-4).epsilon(1e-5));
+    CHECK(f.covariance()(2, 2) == prm.initial_scale_variance);
+    CHECK(f.covariance()(0, 2) == S(0));
+  }
+}
+
 TEMPLATE_TEST_CASE("WindEkf: 5% scale error converges to 1% and 0.5 m/s by 30 s", "[wind][wind_ekf]", float, double) {
   using S = TestType;
   // The Pitot reads 5% high (k = 1.05) in a (3, -4) m/s wind.

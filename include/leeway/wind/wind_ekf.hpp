@@ -343,14 +343,16 @@ class WindEkf {
     const Scalar true_tas = tas / k;
     const Status st = wind_from_airspeed(Vector2<Scalar>(vg.template head<2>()), yaw, true_tas, w);
     if (st != Status::ok) return st;
-    // w = v - V d(psi), d = (cos, sin): dw/dv = I, dw/dpsi = V (sin, -cos), dw/dV = -d.
-    const Vector2<Scalar> d(std::cos(yaw), std::sin(yaw));
-    const Vector2<Scalar> t(d(1), -d(0));
+    // w = v - V d(psi), d = (cos, sin): dw/dv = I, dw/dpsi = V (sin, -cos), dw/dV = -d, so
+    // P_w = var_v I + 2 var_psi V^2 t t^T + var_V d d^T with t = (sin, -cos) (written out: no
+    // matrix temporaries on a small stack).
+    const Scalar c = std::cos(yaw), sn = std::sin(yaw);
+    const Scalar across = Scalar(2) * params_.initial_heading_variance * true_tas * true_tas;
+    const Scalar along = params_.airspeed_variance;
     Covariance p = Covariance::Zero();
-    p.template topLeftCorner<2, 2>() =
-        params_.initial_velocity_variance * Eigen::Matrix<Scalar, 2, 2>::Identity() +
-        (Scalar(2) * params_.initial_heading_variance * true_tas * true_tas) * (t * t.transpose()) +
-        params_.airspeed_variance * (d * d.transpose());
+    p(0, 0) = params_.initial_velocity_variance + across * sn * sn + along * c * c;
+    p(1, 1) = params_.initial_velocity_variance + across * c * c + along * sn * sn;
+    p(0, 1) = p(1, 0) = (along - across) * c * sn;
     p(2, 2) = params_.initial_scale_variance;
     State x = State::Zero();
     x.template head<3>() = Vector3<Scalar>(w(0), w(1), k);
