@@ -84,31 +84,26 @@ constexpr const char* to_string(WindSource w) noexcept {
   return "unknown";
 }
 
-/// A compile-time set of wind sources (the first argument of AutopilotFeatures).
-template <WindSource... Sources>
-struct WindSourceSet {
-  static_assert(sizeof...(Sources) > 0, "an autopilot needs at least one wind source");
-  /// True when w is in the set.
-  static constexpr bool has(WindSource w) noexcept { return ((w == Sources) || ...); }
-  /// The first source listed.
-  static constexpr WindSource first() noexcept {
-    const WindSource list[] = {Sources...};
+/// A compile-time set of choices of one enum (wind sources or guidance laws).
+template <class Enum, Enum... Values>
+struct ChoiceSet {
+  static_assert(sizeof...(Values) > 0, "an autopilot needs at least one wind source and one guidance law");
+  /// True when v is in the set.
+  static constexpr bool has(Enum v) noexcept { return ((v == Values) || ...); }
+  /// The first choice listed.
+  static constexpr Enum first() noexcept {
+    const Enum list[] = {Values...};
     return list[0];
   }
 };
 
+/// A compile-time set of wind sources (the first argument of AutopilotFeatures).
+template <WindSource... Sources>
+using WindSourceSet = ChoiceSet<WindSource, Sources...>;
+
 /// A compile-time set of guidance laws (the second argument of AutopilotFeatures).
 template <GuidanceLaw... Laws>
-struct GuidanceLawSet {
-  static_assert(sizeof...(Laws) > 0, "an autopilot needs at least one guidance law");
-  /// True when g is in the set.
-  static constexpr bool has(GuidanceLaw g) noexcept { return ((g == Laws) || ...); }
-  /// The first law listed.
-  static constexpr GuidanceLaw first() noexcept {
-    const GuidanceLaw list[] = {Laws...};
-    return list[0];
-  }
-};
+using GuidanceLawSet = ChoiceSet<GuidanceLaw, Laws...>;
 
 /// Every wind source.
 using AllWindSources = WindSourceSet<WindSource::none, WindSource::triangle, WindSource::wind_ekf, WindSource::gnss_only,

@@ -27,13 +27,15 @@ enum class Confidence : std::uint8_t {
 namespace detail {
 /// Chi-square quantiles. Rows: dof 1..4; columns: 0.90, 0.95, 0.975, 0.99, 0.999 (4-5
 /// significant digits). Stored in Scalar, converted at compile time (no double arithmetic on a
-/// float target), at namespace scope so that no call copies it onto the stack.
+/// float target), a static member so that no call copies it onto the stack.
 template <class Scalar>
-inline constexpr Scalar chi_square_table[4][5] = {
-    {Scalar(2.7055L), Scalar(3.8415L), Scalar(5.0239L), Scalar(6.6349L), Scalar(10.828L)},
-    {Scalar(4.6052L), Scalar(5.9915L), Scalar(7.3778L), Scalar(9.2103L), Scalar(13.816L)},
-    {Scalar(6.2514L), Scalar(7.8147L), Scalar(9.3484L), Scalar(11.345L), Scalar(16.266L)},
-    {Scalar(7.7794L), Scalar(9.4877L), Scalar(11.143L), Scalar(13.277L), Scalar(18.467L)},
+struct ChiSquareTable {
+  static constexpr Scalar values[4][5] = {
+      {Scalar(2.7055L), Scalar(3.8415L), Scalar(5.0239L), Scalar(6.6349L), Scalar(10.828L)},
+      {Scalar(4.6052L), Scalar(5.9915L), Scalar(7.3778L), Scalar(9.2103L), Scalar(13.816L)},
+      {Scalar(6.2514L), Scalar(7.8147L), Scalar(9.3484L), Scalar(11.345L), Scalar(16.266L)},
+      {Scalar(7.7794L), Scalar(9.4877L), Scalar(11.143L), Scalar(13.277L), Scalar(18.467L)},
+  };
 };
 }  // namespace detail
 
@@ -45,7 +47,7 @@ constexpr Scalar chi_square_quantile(int dof, Confidence level) noexcept {
   if (dof < 1 || dof > 4 || c < 0 || c >= static_cast<int>(Confidence::count_)) {
     return std::numeric_limits<Scalar>::quiet_NaN();
   }
-  return detail::chi_square_table<Scalar>[dof - 1][c];
+  return detail::ChiSquareTable<Scalar>::values[dof - 1][c];
 }
 
 /// An innovation gate. Default: no gate (every finite NIS passes).
