@@ -14,6 +14,7 @@ void checks_guidance(Runner& r);
 void checks_control(Runner& r);
 void checks_sim(Runner& r);
 void checks_tracker(Runner& r);
+void checks_position_filter(Runner& r);
 
 /// Runs every layer's checks in order.
 inline void run_all(Runner& r) {
@@ -25,6 +26,7 @@ inline void run_all(Runner& r) {
   checks_control(r);
   checks_sim(r);
   checks_tracker(r);
+  checks_position_filter(r);
 }
 
 }  // namespace leeway::selftest
