@@ -1,11 +1,14 @@
 // Angle wrapping at its boundaries and beyond, for float and double.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include <catch2/catch.hpp>
 
 #include "leeway/core/angles.hpp"
+#include "leeway/core/random.hpp"
 #include "support/no_alloc.hpp"
 
 using namespace leeway;
@@ -107,4 +110,133 @@ TEST_CASE("fast_atan follows atan within 2.5e-7 rad in float and exactly in doub
   for (float x : {0.1f, 0.9f, 1.0f, 1.5f, 30.0f}) CHECK(leeway::fast_atan(-x) == -leeway::fast_atan(x));
   // double is std::atan.
   for (double x : {-3.0, -0.2, 0.0, 0.7, 12.0}) CHECK(leeway::fast_atan(x) == std::atan(x));
+}
+
+TEST_CASE("float wrap_pi and wrap_two_pi equal the std::remainder forms bit for bit", "[core][angles]") {
+  // The float path is an exact remainder of its own (no libm); the reference is the double
+  // path's formula evaluated with std::remainder in float. Every finite float is a valid input:
+  // 2e6 random bit patterns (all exponents), and the neighbours of multiples of pi, where a
+  // rounded quotient could pick the wrong multiple.
+  const auto reference_pi = [](float a) {
+    if (-pi<float> < a && a <= pi<float>) return a;
+    float r = std::remainder(a, two_pi<float>);
+    if (r <= -pi<float>) r += two_pi<float>;
+    return r;
+  };
+  const auto reference_two_pi = [](float a) {
+    if (0.0f <= a && a < two_pi<float>) return a;
+    float r = std::remainder(a, two_pi<float>);
+    if (r < 0.0f) {
+      r += two_pi<float>;
+      if (r >= two_pi<float>) r = 0.0f;
+    }
+    return r;
+  };
+  const auto same_bits = [](float x, float y) { return std::memcmp(&x, &y, sizeof x) == 0; };
+  Pcg32 rng(20261213u);
+  int mismatches = 0, tested = 0;
+  for (int i = 0; i < 2000000; ++i) {
+    const std::uint32_t b = rng();
+    float a;
+    std::memcpy(&a, &b, sizeof a);
+    if (!std::isfinite(a)) continue;
+    ++tested;
+    if (!same_bits(wrap_pi(a), reference_pi(a)) || !same_bits(wrap_two_pi(a), reference_two_pi(a))) ++mismatches;
+  }
+  for (int k = -200000; k <= 200000; ++k) {
+    float a = static_cast<float>(k) * pi<float>;
+    for (int step = 0; step < 3; ++step) {
+      for (float b : {a, -a}) {
+        ++tested;
+        if (!same_bits(wrap_pi(b), reference_pi(b)) || !same_bits(wrap_two_pi(b), reference_two_pi(b))) ++mismatches;
+      }
+      a = std::nextafter(a, std::numeric_limits<float>::infinity());
+    }
+  }
+  CAPTURE(tested);
+  CHECK(mismatches == 0);
+  CHECK(tested > 3000000);
+  const float big = std::numeric_limits<float>::max();
+  CHECK(std::abs(wrap_pi(big)) <= pi<float>);
+  CHECK(same_bits(wrap_pi(-big), reference_pi(-big)));
+  CHECK(std::isnan(wrap_two_pi(-std::numeric_limits<float>::infinity())));
+}
+
+TEST_CASE("fast_sin_cos follows sin and cos within 1e-7 in float up to 65536 rad", "[core][angles]") {
+  // Bound: the polynomials' series error (below 2e-8 on [-pi/4, pi/4], from the fit) plus the
+  // rounding of the result (half an ulp of 1, 6e-8) and of about 6 operations on the reduced
+  // argument, which the Cody-Waite split keeps exact up to |k| < 2^16; measured 9.2e-8 (CAPTURE).
+  double worst = 0;
+  const auto check = [&](float x) {
+    const SinCos<float> sc = fast_sin_cos(x);
+    const double d = static_cast<double>(x);
+    worst = std::max({worst, std::abs(static_cast<double>(sc.sin) - std::sin(d)),
+                      std::abs(static_cast<double>(sc.cos) - std::cos(d))});
+    return sc.sin == fast_sin(x) && sc.cos == fast_cos(x);
+  };
+  bool consistent = true;
+  REQUIRE_NO_ALLOCATION({
+    for (int i = -400000; i <= 400000; ++i) consistent = check(static_cast<float>(i) * 5e-5f) && consistent;
+    for (int i = -400000; i <= 400000; ++i) consistent = check(static_cast<float>(i) * 0.16384f) && consistent;
+    // The neighbours of multiples of pi/2 up to the bound, where the quadrant changes.
+    for (int k = -41720; k <= 41720; k += 7) {
+      float x = static_cast<float>(k * half_pi<double>);
+      for (int u = 0; u < 4; ++u, x = std::nextafter(x, 1e9f)) consistent = check(x) && consistent;
+    }
+  });
+  CAPTURE(worst);
+  CHECK(worst < 1e-7);
+  CHECK(consistent);
+  // Known answers: quadrants and symmetry.
+  CHECK(fast_sin(0.0f) == 0.0f);
+  CHECK(std::signbit(fast_sin(-0.0f)));
+  CHECK(fast_cos(0.0f) == 1.0f);
+  CHECK(fast_sin(half_pi<float>) == Approx(1.0).margin(1e-7));
+  CHECK(fast_cos(pi<float>) == Approx(-1.0).margin(1e-7));
+  CHECK(fast_sin(-half_pi<float>) == Approx(-1.0).margin(1e-7));
+  for (float x : {0.3f, 1.2f, 2.9f, 100.5f, 60000.0f}) {
+    CHECK(fast_sin(-x) == -fast_sin(x));
+    CHECK(fast_cos(-x) == fast_cos(x));
+  }
+  // Beyond the bound, and NaN or infinity: NaN for both.
+  for (float x : {65536.5f, -1e7f, std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()}) {
+    CHECK(std::isnan(fast_sin(x)));
+    CHECK(std::isnan(fast_cos(x)));
+  }
+  CHECK_FALSE(std::isnan(fast_sin(max_fast_trig_argument<float>)));
+  // double is std.
+  for (double x : {-3.0, 0.2, 1e6}) {
+    CHECK(fast_sin(x) == std::sin(x));
+    CHECK(fast_cos(x) == std::cos(x));
+    CHECK(fast_sin_cos(x).sin == std::sin(x));
+  }
+}
+
+TEST_CASE("fast_atan2 follows atan2 within 4e-7 rad and keeps its special values", "[core][angles]") {
+  // Bound: fast_atan's 2.5e-7 (its test above) plus the rounding of pi - t and pi/2 - t (ulp of
+  // pi: 2.4e-7, half of it per step); measured 3.0e-7 over 1e6 random pairs over 12 decades.
+  Pcg32 rng(7u);
+  double worst = 0;
+  REQUIRE_NO_ALLOCATION({
+    for (int i = 0; i < 1000000; ++i) {
+      const float y = static_cast<float>(uniform(rng, -1.0, 1.0) * std::pow(10.0, uniform(rng, -6.0, 6.0)));
+      const float x = static_cast<float>(uniform(rng, -1.0, 1.0) * std::pow(10.0, uniform(rng, -6.0, 6.0)));
+      worst = std::max(worst, std::abs(static_cast<double>(fast_atan2(y, x)) -
+                                       std::atan2(static_cast<double>(y), static_cast<double>(x))));
+    }
+  });
+  CAPTURE(worst);
+  CHECK(worst < 4e-7);
+  // Every pair of signed zeros, ones and infinities: std::atan2's value and sign.
+  const float inf = std::numeric_limits<float>::infinity();
+  for (float y : {0.0f, -0.0f, 1.0f, -1.0f, inf, -inf}) {
+    for (float x : {0.0f, -0.0f, 1.0f, -1.0f, inf, -inf}) {
+      CAPTURE(y, x);
+      CHECK(static_cast<double>(fast_atan2(y, x)) == Approx(std::atan2(static_cast<double>(y), static_cast<double>(x))).margin(4e-7));
+      CHECK(std::signbit(fast_atan2(y, x)) == std::signbit(std::atan2(y, x)));
+    }
+  }
+  CHECK(std::isnan(fast_atan2(std::numeric_limits<float>::quiet_NaN(), 1.0f)));
+  CHECK(std::isnan(fast_atan2(1.0f, std::numeric_limits<float>::quiet_NaN())));
+  for (double y : {-2.0, 0.0, 3.5}) CHECK(fast_atan2(y, -1.5) == std::atan2(y, -1.5));
 }

@@ -18,6 +18,22 @@ void checks_core(Runner& r) {
   r.near(angle_diff(deg_to_rad(S(10)), deg_to_rad(S(350))), deg_to_rad(S(20)), 1e-6f, "angle_diff through north");
   const S nan = std::numeric_limits<S>::quiet_NaN();
   r.check(!(wrap_pi(nan) == wrap_pi(nan)), "NaN passes through wrap_pi");
+  // The float remainder is exact (the fused multiply-add of the target): 1024 turns (an exact
+  // product) wrap to exactly 0, and 1e30 to the exact remainder by the float 2 pi, 0.314462185
+  // (in exact rational arithmetic on the host).
+  r.check(wrap_pi(S(1024) * two_pi<S>) == S(0), "wrap_pi(1024 * 2 pi) = 0 exactly");
+  r.check(wrap_pi(S(1e30f)) == S(0.314462185f), "wrap_pi(1e30) = remainder(1e30, 2 pi) exactly");
+  // Sine and cosine: within 1e-7 of the exact values (tests/core), plus the float rounding of
+  // the references here (3e-8).
+  const SinCos<S> sc = fast_sin_cos(S(2.5));
+  r.near(sc.sin, S(0.598472118f), 1.5e-7f, "fast_sin(2.5)");
+  r.near(sc.cos, S(-0.801143587f), 1.5e-7f, "fast_cos(2.5)");
+  r.near(fast_sin(S(-1000)), S(-0.826879561f), 1.5e-7f, "fast_sin(-1000)");
+  r.near(fast_cos(S(30000)), S(-0.596429527f), 1.5e-7f, "fast_cos(30000)");
+  r.check(!(fast_sin(S(1e6f)) == fast_sin(S(1e6f))), "fast_sin beyond 65536 rad is NaN");
+  r.near(fast_atan2(S(-1), S(-1)), S(-3) * pi<S> / S(4), 4e-7f, "fast_atan2(-1, -1) = -3 pi/4");
+  r.near(fast_atan2(S(0), S(-2)), pi<S>, 4e-7f, "fast_atan2(0, -2) = pi");
+  r.near(fast_atan2(S(3), S(0)), half_pi<S>, 4e-7f, "fast_atan2(3, 0) = pi/2");
 
   r.section("core/rotation");
   const Euler<S> e{S(0.3), S(-0.2), S(2.0)};
@@ -28,6 +44,7 @@ void checks_core(Runner& r) {
   r.near(back.roll, e.roll, 1e-5f, "roll round trip");
   r.near(back.pitch, e.pitch, 1e-5f, "pitch round trip");
   r.near(back.yaw, e.yaw, 1e-5f, "yaw round trip");
+  r.check(yaw_from_quat(q) == back.yaw, "yaw_from_quat = euler_from_quat's yaw");
   const Vector3<S> nose = dcm_from_euler(Euler<S>{S(0), S(0), half_pi<S>}) * Vector3<S>::UnitX();
   r.near(nose(1), S(1), 1e-6f, "yaw 90 deg points the nose east");
 
