@@ -139,3 +139,26 @@ TEMPLATE_TEST_CASE("quaternion normalization rejects degenerate input", "[rotati
   CHECK(out.y() == S(1));
   CHECK(out.norm() == Approx(S(1)));
 }
+
+TEMPLATE_TEST_CASE("yaw_from_quat is euler_from_quat's yaw bit for bit", "[rotation]", float, double) {
+  // The same four matrix entries formed in the same order, so the same value, also within the
+  // gimbal-lock neighbourhood where the yaw comes from the other two entries.
+  using S = TestType;
+  Pcg32 rng(31u);
+  int lock_cases = 0;
+  REQUIRE_NO_ALLOCATION({
+    for (int i = 0; i < 20000; ++i) {
+      Euler<S> e{uniform(rng, -pi<S>, pi<S>), uniform(rng, -half_pi<S>, half_pi<S>), uniform(rng, -pi<S>, pi<S>)};
+      if (i % 4 == 0) e.pitch = std::copysign(half_pi<S> - uniform(rng, S(0), S(2) * detail::gimbal_lock<S>), e.pitch);  // near the lock
+      Quaternion<S> q = quat_from_euler(e);
+      if (i % 3 == 0) q.coeffs() = -q.coeffs();  // the same rotation
+      const S c = detail::cos_pitch_from_dcm(q.toRotationMatrix()(0, 0), q.toRotationMatrix()(1, 0));
+      if (!(c > detail::gimbal_lock<S>)) ++lock_cases;
+      REQUIRE(yaw_from_quat(q) == euler_from_quat(q).yaw);
+    }
+  });
+  CHECK(lock_cases > 100);  // the lock branch is taken
+  // A known answer: yaw 30 deg, pitch 10 deg, roll -20 deg.
+  CHECK(static_cast<double>(yaw_from_quat(quat_from_euler(Euler<S>{deg_to_rad(S(-20)), deg_to_rad(S(10)), deg_to_rad(S(30))}))) ==
+        Approx(0.5235987755982988).margin(tol<S>()));
+}

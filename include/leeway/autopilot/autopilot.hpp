@@ -389,7 +389,7 @@ class Autopilot {
         ekf_status = run_wind_ekf(in, dt);
     }
     out.wind_status = update_wind(in, in.attitude.yaw, have_airspeed,
-                                  measured_airspeed * std::cos(in.attitude.pitch), dt, ekf_status);
+                                  measured_airspeed * fast_cos(in.attitude.pitch), dt, ekf_status);
     out.wind = wind_;
     update_wind_diagnostics(out.wind_status);
   }
@@ -400,7 +400,7 @@ class Autopilot {
     const Scalar heading = wrap_pi(in.attitude.yaw + heading_bias_);
     const Scalar airspeed = have_airspeed ? airspeed_scale_ * in.airspeed
                                           : (estimated_airspeed_ > Scalar(0) ? estimated_airspeed_ : params_.cruise_airspeed);
-    const Scalar horizontal_airspeed = airspeed * std::cos(in.attitude.pitch);
+    const Scalar horizontal_airspeed = airspeed * fast_cos(in.attitude.pitch);
     if (!position_stage(in, dt, heading, horizontal_airspeed, out)) {
       out.position_status = Status::not_initialized;
       return Status::not_initialized;  // nothing to guide on before the first fix
@@ -653,7 +653,7 @@ class Autopilot {
       if (s.line.evaluate(p, pp) == Status::ok) done = pp.along_track >= (s.line.b - s.line.a).norm();
     } else {
       const Vector2<Scalar> r = p - s.arc.orbit.center;
-      const Scalar bearing = std::atan2(r(1), r(0));
+      const Scalar bearing = fast_atan2(r(1), r(0));
       const Scalar swept = wrap_two_pi(Scalar(s.arc.orbit.direction) * (bearing - s.arc.start_angle));
       // A small negative progress right after the switch wraps to nearly 2 pi: not done.
       done = swept >= s.arc.sweep && swept < s.arc.sweep + Scalar(0.5) * (two_pi<Scalar> - s.arc.sweep);

@@ -27,9 +27,9 @@ using Quaternion = Eigen::Quaternion<Scalar>;
 /// Rotation matrix body FRD -> NED of the 3-2-1 sequence: R = Rz(yaw) Ry(pitch) Rx(roll).
 template <class Scalar>
 inline Matrix3<Scalar> dcm_from_euler(const Euler<Scalar>& e) noexcept {
-  const Scalar sr = std::sin(e.roll), cr = std::cos(e.roll);
-  const Scalar sp = std::sin(e.pitch), cp = std::cos(e.pitch);
-  const Scalar sy = std::sin(e.yaw), cy = std::cos(e.yaw);
+  const Scalar sr = fast_sin(e.roll), cr = fast_cos(e.roll);
+  const Scalar sp = fast_sin(e.pitch), cp = fast_cos(e.pitch);
+  const Scalar sy = fast_sin(e.yaw), cy = fast_cos(e.yaw);
   Matrix3<Scalar> r;
   r << cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy,  //
       cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy,   //
@@ -37,23 +37,42 @@ inline Matrix3<Scalar> dcm_from_euler(const Euler<Scalar>& e) noexcept {
   return r;
 }
 
+namespace detail {
+
+/// |cos(pitch)| of a rotation matrix from its entries r(0,0) and r(1,0) (magnitudes <= 1: no
+/// overflow, so float needs no hypotf).
+template <class Scalar>
+inline Scalar cos_pitch_from_dcm(Scalar r00, Scalar r10) noexcept {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    return std::sqrt(r00 * r00 + r10 * r10);
+  } else {
+    return std::hypot(r00, r10);
+  }
+}
+
+/// |cos(pitch)| at or below which euler_from_dcm treats the attitude as gimbal-locked.
+template <class Scalar>
+inline constexpr Scalar gimbal_lock = std::is_same_v<Scalar, float> ? Scalar(1e-3f) : Scalar(1e-6);
+
+/// Yaw from the entries (0,0), (1,0), (0,1), (1,1) and |cos(pitch)|, as euler_from_dcm gives it.
+template <class Scalar>
+inline Scalar yaw_from_dcm(Scalar r00, Scalar r10, Scalar r01, Scalar r11, Scalar cp) noexcept {
+  // At pitch = +-90 deg: r(0,1) = -sin(yaw -/+ roll), r(1,1) = cos(yaw -/+ roll).
+  return cp > gimbal_lock<Scalar> ? fast_atan2(r10, r00) : fast_atan2(-r01, r11);
+}
+
+}  // namespace detail
+
 /// Euler 3-2-1 angles of a rotation matrix body -> NED. Pitch from atan2 (accurate near
 /// +-90 deg); within |cos(pitch)| < 1e-3 (float) / 1e-6 (double) of gimbal lock roll is 0
 /// and yaw carries the whole remaining rotation, so dcm_from_euler(result) == r still.
 template <class Scalar>
 inline Euler<Scalar> euler_from_dcm(const Matrix3<Scalar>& r) noexcept {
-  constexpr Scalar lock = std::is_same_v<Scalar, float> ? Scalar(1e-3f) : Scalar(1e-6);
   Euler<Scalar> e;
-  const Scalar cp = std::hypot(r(0, 0), r(1, 0));
-  e.pitch = std::atan2(-r(2, 0), cp);
-  if (cp > lock) {
-    e.roll = std::atan2(r(2, 1), r(2, 2));
-    e.yaw = std::atan2(r(1, 0), r(0, 0));
-  } else {
-    // r(0,1) = -sin(yaw -/+ roll), r(1,1) = cos(yaw -/+ roll) at pitch = +-90 deg.
-    e.roll = Scalar(0);
-    e.yaw = std::atan2(-r(0, 1), r(1, 1));
-  }
+  const Scalar cp = detail::cos_pitch_from_dcm(r(0, 0), r(1, 0));
+  e.pitch = fast_atan2(-r(2, 0), cp);
+  e.roll = cp > detail::gimbal_lock<Scalar> ? fast_atan2(r(2, 1), r(2, 2)) : Scalar(0);
+  e.yaw = detail::yaw_from_dcm(r(0, 0), r(1, 0), r(0, 1), r(1, 1), cp);
   return e;
 }
 
@@ -61,9 +80,9 @@ inline Euler<Scalar> euler_from_dcm(const Matrix3<Scalar>& r) noexcept {
 template <class Scalar>
 inline Quaternion<Scalar> quat_from_euler(const Euler<Scalar>& e) noexcept {
   const Scalar h = Scalar(0.5);
-  const Scalar sr = std::sin(h * e.roll), cr = std::cos(h * e.roll);
-  const Scalar sp = std::sin(h * e.pitch), cp = std::cos(h * e.pitch);
-  const Scalar sy = std::sin(h * e.yaw), cy = std::cos(h * e.yaw);
+  const Scalar sr = fast_sin(h * e.roll), cr = fast_cos(h * e.roll);
+  const Scalar sp = fast_sin(h * e.pitch), cp = fast_cos(h * e.pitch);
+  const Scalar sy = fast_sin(h * e.yaw), cy = fast_cos(h * e.yaw);
   return Quaternion<Scalar>(cr * cp * cy + sr * sp * sy,   // w
                             sr * cp * cy - cr * sp * sy,   // x
                             cr * sp * cy + sr * cp * sy,   // y
@@ -74,6 +93,17 @@ inline Quaternion<Scalar> quat_from_euler(const Euler<Scalar>& e) noexcept {
 template <class Scalar>
 inline Euler<Scalar> euler_from_quat(const Quaternion<Scalar>& q) noexcept {
   return euler_from_dcm<Scalar>(q.toRotationMatrix());
+}
+
+/// The yaw of euler_from_quat(q) alone, from the four rotation-matrix entries it needs, formed
+/// as Eigen's toRotationMatrix forms them (so the same value, without the other five entries
+/// and two arc tangents).
+template <class Scalar>
+inline Scalar yaw_from_quat(const Quaternion<Scalar>& q) noexcept {
+  const Scalar tx = Scalar(2) * q.x(), ty = Scalar(2) * q.y(), tz = Scalar(2) * q.z();
+  const Scalar twz = tz * q.w(), txx = tx * q.x(), txy = ty * q.x(), tyy = ty * q.y(), tzz = tz * q.z();
+  const Scalar r00 = Scalar(1) - (tyy + tzz), r10 = txy + twz;
+  return detail::yaw_from_dcm(r00, r10, txy - twz, Scalar(1) - (txx + tzz), detail::cos_pitch_from_dcm(r00, r10));
 }
 
 /// Normalizes q into out. A quaternion of (near) zero norm or with a non-finite coefficient
@@ -104,7 +134,7 @@ inline Vector3<Scalar> ned_to_body(const Quaternion<Scalar>& q, const Vector3<Sc
 template <class Derived>
 inline typename Derived::Scalar course_of(const Eigen::MatrixBase<Derived>& v) noexcept {
   using Scalar = typename Derived::Scalar;
-  return wrap_pi<Scalar>(std::atan2(v(1), v(0)));
+  return wrap_pi<Scalar>(fast_atan2(v(1), v(0)));
 }
 
 }  // namespace leeway

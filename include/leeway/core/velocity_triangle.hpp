@@ -15,7 +15,7 @@ namespace leeway {
 /// Horizontal air velocity (north, east) of an aircraft at `heading` [rad] and `airspeed` [m/s].
 template <class Scalar>
 inline Vector2<Scalar> air_velocity(Scalar heading, Scalar airspeed) noexcept {
-  return Vector2<Scalar>(airspeed * std::cos(heading), airspeed * std::sin(heading));
+  return Vector2<Scalar>(airspeed * fast_cos(heading), airspeed * fast_sin(heading));
 }
 
 /// Forward triangle: ground velocity = air velocity + wind.
@@ -52,13 +52,13 @@ template <class Scalar>
                                                CourseSolution<Scalar>& out) noexcept {
   if (!all_finite(course, airspeed, wind)) return Status::rejected_non_finite;
   if (!(airspeed > Scalar(0))) return Status::rejected_out_of_range;
-  const Scalar sc = std::sin(course), cc = std::cos(course);
+  const Scalar sc = fast_sin(course), cc = fast_cos(course);
   const Scalar w_cross = -wind(0) * sc + wind(1) * cc;
   const Scalar w_along = wind(0) * cc + wind(1) * sc;
   const Scalar ratio = -w_cross / airspeed;
   if (!(std::abs(ratio) <= Scalar(1))) return Status::infeasible;
   const Scalar crab = std::asin(ratio);
-  const Scalar vg = airspeed * std::cos(crab) + w_along;
+  const Scalar vg = airspeed * fast_cos(crab) + w_along;
   if (!is_finite(vg)) return Status::rejected_out_of_range;  // finite inputs near the float limit
   if (!(vg > Scalar(0))) return Status::infeasible;
   out.heading = wrap_pi(course + crab);

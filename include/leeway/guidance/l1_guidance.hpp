@@ -87,10 +87,10 @@ class L1Guidance {
     // Far behind the start (|ap| > L1 and along-track < -|ap| / sqrt 2): head for a.
     if (dist_a2 > l1 * l1 && pp.along_track < Scalar(0) && pp.along_track * pp.along_track > Scalar(0.5) * dist_a2) {
       // eta: angle from v to the direction p -> a (> 0 when a lies to the right of v).
-      eta = std::atan2(-(v(0) * ap(1) - v(1) * ap(0)), -v.dot(ap));
+      eta = fast_atan2(-(v(0) * ap(1) - v(1) * ap(0)), -v.dot(ap));
     } else {
       // eta_2: angle from the ground velocity to the track (> 0 when v points left of it).
-      const Scalar eta2 = std::atan2(-(t(0) * v(1) - t(1) * v(0)), t.dot(v));
+      const Scalar eta2 = fast_atan2(-(t(0) * v(1) - t(1) * v(0)), t.dot(v));
       const Scalar sin_eta1 = clamp(-pp.cross_track / l1, -Scalar(0.70710678f), Scalar(0.70710678f));
       Scalar eta1 = std::asin(sin_eta1);
       if (params_.xtrack_i_gain > Scalar(0) && std::abs(eta1) < params_.xtrack_i_window) {
@@ -100,7 +100,7 @@ class L1Guidance {
     }
     eta = clamp(eta, -half_pi<Scalar>, half_pi<Scalar>);
     const Scalar k = Scalar(4) * params_.damping * params_.damping;
-    const Scalar accel = k * vg * vg / l1 * std::sin(eta);
+    const Scalar accel = k * vg * vg / l1 * fast_sin(eta);
     // Finite inputs near the float limit (speeds, distances) overflow: rejected, nothing written.
     if (!all_finite(accel, eta, l1, pp.cross_track, integ)) return Status::rejected_out_of_range;
     out.lateral_accel = accel;
@@ -136,8 +136,8 @@ class L1Guidance {
     // Capture: aim at the centre; eta from v to the inward radial direction.
     const Scalar v_tan = u(0) * v(1) - u(1) * v(0);  // velocity component along the clockwise tangent
     const Scalar v_in = -v.dot(u);                   // velocity toward the centre
-    const Scalar eta = clamp(std::atan2(v_tan, v_in), -half_pi<Scalar>, half_pi<Scalar>);
-    const Scalar a_capture = k * vg * vg / l1 * std::sin(eta);
+    const Scalar eta = clamp(fast_atan2(v_tan, v_in), -half_pi<Scalar>, half_pi<Scalar>);
+    const Scalar a_capture = k * vg * vg / l1 * fast_sin(eta);
     // Circle: PD on the radial error plus centripetal acceleration, signed by the direction.
     const Scalar err = dist - orbit.radius;
     const Scalar err_rate = -v_in;

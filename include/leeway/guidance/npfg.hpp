@@ -28,7 +28,7 @@ struct NpfgCourse {
   Scalar feasibility_on_track{1};    ///< feasibility of the path tangent at the closest point
   Scalar cross_track{0};             ///< signed cross-track error [m]
   /// The course command [rad], from north clockwise (computed on demand: one atan2).
-  Scalar course_command() const noexcept { return std::atan2(bearing(1), bearing(0)); }
+  Scalar course_command() const noexcept { return fast_atan2(bearing(1), bearing(0)); }
 };
 
 /// Stage 2 output: heading and airspeed reference for a course in a wind.
@@ -39,7 +39,7 @@ struct NpfgHeading {
   Scalar min_airspeed{0};         ///< airspeed that keeps the minimum forward ground speed [m/s]
   bool feasible{true};            ///< the course can be flown at the reference airspeed
   /// The heading command [rad], from north clockwise (computed on demand: one atan2).
-  Scalar heading_command() const noexcept { return std::atan2(air_direction(1), air_direction(0)); }
+  Scalar heading_command() const noexcept { return fast_atan2(air_direction(1), air_direction(0)); }
 };
 
 /// Everything one NPFG step produces.
@@ -138,7 +138,7 @@ class Npfg {
   [[nodiscard]] Status course_to_heading(Scalar course, const Vector2<Scalar>& wind,
                                          NpfgHeading<Scalar>& out) const noexcept {
     if (!is_finite(course)) return Status::rejected_non_finite;
-    return course_to_heading(Vector2<Scalar>(std::cos(course), std::sin(course)), wind, out);
+    return course_to_heading(Vector2<Scalar>(fast_cos(course), fast_sin(course)), wind, out);
   }
 
   /// Stage 3: lateral acceleration from the heading error, (4 pi damping / period) V sin(err),
@@ -148,8 +148,8 @@ class Npfg {
                                                 Scalar& accel) const noexcept {
     if (!all_finite(heading_command, heading, speed, period)) return Status::rejected_non_finite;
     if (!(speed > Scalar(0)) || !(period > Scalar(0))) return Status::rejected_out_of_range;
-    const Scalar a = loop(Vector2<Scalar>(std::cos(heading_command), std::sin(heading_command)),
-                          Vector2<Scalar>(std::cos(heading), std::sin(heading)), speed, period);
+    const Scalar a = loop(Vector2<Scalar>(fast_cos(heading_command), fast_sin(heading_command)),
+                          Vector2<Scalar>(fast_cos(heading), fast_sin(heading)), speed, period);
     if (!is_finite(a)) return Status::rejected_out_of_range;  // a tiny period or huge speed overflows
     accel = a;
     return Status::ok;
@@ -217,7 +217,7 @@ class Npfg {
     Scalar a_fb;
     if (use_wind) {
       heading_stage(out.course.bearing, w, out.heading);
-      a_fb = loop(out.heading.air_direction, Vector2<Scalar>(std::cos(heading), std::sin(heading)), airspeed,
+      a_fb = loop(out.heading.air_direction, Vector2<Scalar>(fast_cos(heading), fast_sin(heading)), airspeed,
                   out.course.adapted_period);
     } else {
       const Scalar speed = std::sqrt(gs2);
@@ -255,7 +255,7 @@ class Npfg {
     const Scalar period = adapt_period(vg, va, ws, e, pp.curvature, feas_track);
     const Scalar bound = track_error_bound(vg, period * params_.damping);
     const Scalar look = look_ahead(e / bound);
-    const Scalar sl = std::sin(look), cl = std::cos(look);
+    const Scalar sl = fast_sin(look), cl = fast_cos(look);
     const Scalar proximity = sl * sl;
     // Toward the path across it (cos) and along the tangent (sin).
     const Scalar side = pp.cross_track < Scalar(0) ? Scalar(-1) : Scalar(1);
@@ -328,7 +328,7 @@ class Npfg {
     const Scalar x = (va - wc) * k_.inv_buffer;
     if (x >= Scalar(1)) return Scalar(1);
     if (!(x > Scalar(0))) return Scalar(0);
-    const Scalar sn = std::sin(half_pi<Scalar> * x);
+    const Scalar sn = fast_sin(half_pi<Scalar> * x);
     return sn * sn;
   }
 
@@ -385,7 +385,7 @@ class Npfg {
     if (lb_straight <= period && lb_curved <= period && (!upper || ub >= period)) return period;
     // Track proximity under the straight-path bound ramps the curved bound in near the track.
     const Scalar bound = track_error_bound(vg, lb_straight * params_.damping);
-    const Scalar sl = std::sin(look_ahead(e / bound));
+    const Scalar sl = fast_sin(look_ahead(e / bound));
     const Scalar proximity = sl * sl;
     const Scalar lb = lb_curved * proximity + (Scalar(1) - proximity) * lb_straight;
     Scalar adapted = max_of(lb, period);

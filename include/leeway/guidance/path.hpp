@@ -79,7 +79,7 @@ struct OrbitPath {
     const Status s = evaluate_local(p, out);
     if (s != Status::ok) return s;
     const Vector2<Scalar> u = (out.closest - center) / radius;
-    const Scalar bearing = std::atan2(u(1), u(0));  // from the centre, clockwise from north
+    const Scalar bearing = fast_atan2(u(1), u(0));  // from the centre, clockwise from north
     out.along_track = radius * wrap_two_pi(Scalar(direction) * bearing);
     return Status::ok;
   }
@@ -113,7 +113,7 @@ struct ArcPath {
 
   /// Point on the arc at bearing `angle` from the centre.
   Vector2<Scalar> point_at(Scalar angle) const noexcept {
-    return orbit.center + orbit.radius * Vector2<Scalar>(std::cos(angle), std::sin(angle));
+    return orbit.center + orbit.radius * Vector2<Scalar>(fast_cos(angle), fast_sin(angle));
   }
   /// Start point.
   Vector2<Scalar> start() const noexcept { return point_at(start_angle); }
@@ -122,7 +122,7 @@ struct ArcPath {
   /// Unit tangent at bearing `angle`.
   Vector2<Scalar> tangent_at(Scalar angle) const noexcept {
     const Scalar dir = Scalar(orbit.direction);
-    return Vector2<Scalar>(-dir * std::sin(angle), dir * std::cos(angle));
+    return Vector2<Scalar>(-dir * fast_sin(angle), dir * fast_cos(angle));
   }
   /// Arc length [m].
   Scalar length() const noexcept { return orbit.radius * sweep; }

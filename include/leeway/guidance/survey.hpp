@@ -80,7 +80,7 @@ inline SurveySegment<Scalar> survey_arc(const Vector2<Scalar>& center, Scalar ra
   s.arc.orbit.radius = radius;
   s.arc.orbit.direction = direction;
   const Vector2<Scalar> r = start - center;
-  s.arc.start_angle = std::atan2(r(1), r(0));
+  s.arc.start_angle = fast_atan2(r(1), r(0));
   s.arc.sweep = sweep;
   return s;
 }
@@ -121,7 +121,7 @@ template <class Scalar, int MaxSegments>
   Scalar radius;
   const Status sr = min_turn_radius(params.airspeed, params.bank_limit, radius);
   if (sr != Status::ok) return sr;
-  const V ux(std::cos(params.line_heading), std::sin(params.line_heading));
+  const V ux(fast_cos(params.line_heading), fast_sin(params.line_heading));
   const V uy(-ux(1), ux(0));  // right of the line heading
   const V origin = vertices[0];
   Scalar ymin = Scalar(0), ymax = Scalar(0);
@@ -236,7 +236,7 @@ template <class Scalar, int MaxSegments>
                                            SurveyPlan<Scalar, MaxSegments>& plan) noexcept {
   if (!all_finite(corner, length, width, params.line_heading)) return Status::rejected_non_finite;
   if (!(length > Scalar(0)) || !(width > Scalar(0))) return Status::rejected_out_of_range;
-  const Vector2<Scalar> ux(std::cos(params.line_heading), std::sin(params.line_heading));
+  const Vector2<Scalar> ux(fast_cos(params.line_heading), fast_sin(params.line_heading));
   const Vector2<Scalar> uy(-ux(1), ux(0));
   const Vector2<Scalar> v[4] = {corner, corner + length * ux, corner + length * ux + width * uy, corner + width * uy};
   return plan_survey(v, 4, params, plan);

@@ -70,7 +70,7 @@ class VectorFieldGuidance {
     const Vector2<Scalar>& t = pp.tangent;
     const Scalar ke = params_.k_line * pp.cross_track;
     const Scalar gain = params_.course_inf * (Scalar(2) / pi<Scalar>);
-    const Scalar course = std::atan2(t(1), t(0)) - gain * std::atan(ke);
+    const Scalar course = fast_atan2(t(1), t(0)) - gain * std::atan(ke);
     const Scalar e_rate = t(0) * v(1) - t(1) * v(0);
     const Scalar rate = -gain * params_.k_line * e_rate / (Scalar(1) + ke * ke);
     return finish(course, rate, pp.cross_track, airspeed, wind, out);
@@ -91,7 +91,7 @@ class VectorFieldGuidance {
     const Vector2<Scalar> u = r / d;
     const Scalar dir = Scalar(orbit.direction);
     const Scalar x = params_.k_orbit * (d - orbit.radius) / orbit.radius;
-    const Scalar course = std::atan2(u(1), u(0)) + dir * (half_pi<Scalar> + std::atan(x));
+    const Scalar course = fast_atan2(u(1), u(0)) + dir * (half_pi<Scalar> + std::atan(x));
     const Scalar gamma_rate = (u(0) * v(1) - u(1) * v(0)) / d;
     const Scalar d_rate = v.dot(u);
     const Scalar rate = gamma_rate + dir * params_.k_orbit * d_rate / (orbit.radius * (Scalar(1) + x * x));
@@ -123,12 +123,12 @@ class VectorFieldGuidance {
       out.crab = sol.crab;
       out.ground_speed = sol.ground_speed;
       // Constant airspeed and wind: course rate = heading rate x V_a cos(crab) / V_g.
-      out.heading_rate = rate * sol.ground_speed / (airspeed * std::cos(sol.crab));
+      out.heading_rate = rate * sol.ground_speed / (airspeed * fast_cos(sol.crab));
       out.feasible = true;
       return;
     }
     // The wind wins: hold the crab that cancels as much crosswind as the airspeed can.
-    const Scalar sc = std::sin(out.course_command), cc = std::cos(out.course_command);
+    const Scalar sc = fast_sin(out.course_command), cc = fast_cos(out.course_command);
     const Scalar w_cross = -wind(0) * sc + wind(1) * cc;
     const Scalar crab = std::asin(clamp(-w_cross / airspeed, Scalar(-1), Scalar(1)));
     out.crab = crab;

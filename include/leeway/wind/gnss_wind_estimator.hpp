@@ -11,6 +11,7 @@
 
 #include <cmath>
 
+#include "leeway/core/angles.hpp"
 #include "leeway/core/rotation.hpp"
 #include "leeway/core/scalar.hpp"
 #include "leeway/core/status.hpp"
@@ -27,11 +28,11 @@ struct GroundVelocityModel {
   Scalar variance{Scalar(0.25f)};    ///< R per component [m^2/s^2]
 
   Vector<Scalar, 2> measure(const Vector<Scalar, 3>& x) const noexcept {
-    return Vector<Scalar, 2>(x(0) + x(2) * std::cos(heading), x(1) + x(2) * std::sin(heading));
+    return Vector<Scalar, 2>(x(0) + x(2) * fast_cos(heading), x(1) + x(2) * fast_sin(heading));
   }
   Eigen::Matrix<Scalar, 2, 3> jacobian(const Vector<Scalar, 3>&) const noexcept {
     Eigen::Matrix<Scalar, 2, 3> h;
-    h << Scalar(1), Scalar(0), std::cos(heading), Scalar(0), Scalar(1), std::sin(heading);
+    h << Scalar(1), Scalar(0), fast_cos(heading), Scalar(0), Scalar(1), fast_sin(heading);
     return h;
   }
   Eigen::Matrix<Scalar, 2, 2> noise() const noexcept {

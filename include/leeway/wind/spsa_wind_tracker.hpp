@@ -209,7 +209,7 @@ class SpsaWindTracker {
     x_(0) = wind(0);
     x_(1) = wind(1);
     vertical_ = wind(2);
-    theta_ = std::atan2(wind(1), wind(0));
+    theta_ = fast_atan2(wind(1), wind(0));
     b_ = wind.template head<2>().norm();
     h_ = wind(2);
     forecast_ = wind;
@@ -257,7 +257,7 @@ class SpsaWindTracker {
 
  private:
   static Vector3<Scalar> polar_wind(Scalar theta, Scalar b, Scalar h) noexcept {
-    return Vector3<Scalar>(b * std::cos(theta), b * std::sin(theta), h);
+    return Vector3<Scalar>(b * fast_cos(theta), b * fast_sin(theta), h);
   }
 
   // Section 4.3.2 as printed.
@@ -317,7 +317,7 @@ class SpsaWindTracker {
   // Loss of the engineered form over the window at x (physical parameters).
   Scalar loss(const Vector<Scalar, 4>& x) const noexcept {
     const EngineeredParams& e = params_.engineered;
-    const Scalar cd = std::cos(x(3)), sd = std::sin(x(3));
+    const Scalar cd = fast_cos(x(3)), sd = fast_sin(x(3));
     Scalar sum = Scalar(0);
     for (int i = 0; i < count_; ++i) {
       const Sample& s = window_[i];
@@ -385,9 +385,9 @@ class SpsaWindTracker {
       s.vn = in.gnss_velocity(0);
       s.ve = in.gnss_velocity(1);
       s.vd = in.gnss_velocity(2);
-      s.cos_psi = std::cos(in.attitude.yaw);
-      s.sin_psi = std::sin(in.attitude.yaw);
-      s.cos_pitch = std::cos(in.attitude.pitch);
+      s.cos_psi = fast_cos(in.attitude.yaw);
+      s.sin_psi = fast_sin(in.attitude.yaw);
+      s.cos_pitch = fast_cos(in.attitude.pitch);
       s.v_h = have_airspeed ? in.airspeed * s.cos_pitch : Scalar(0);
       window_[head_] = s;
       head_ = (head_ + 1) % Window;
@@ -427,10 +427,10 @@ class SpsaWindTracker {
     // Published wind: the corrected triangle on a fresh fix, else the window estimate.
     Vector2<Scalar> target(x_(0), x_(1));
     if (can_sample && count_ >= e.min_samples) {
-      const Scalar v = mode_airspeed_ ? x_(2) * in.airspeed * std::cos(in.attitude.pitch)
-                                      : x_(2) * std::cos(in.attitude.pitch);
+      const Scalar v = mode_airspeed_ ? x_(2) * in.airspeed * fast_cos(in.attitude.pitch)
+                                      : x_(2) * fast_cos(in.attitude.pitch);
       const Scalar psi = in.attitude.yaw + x_(3);
-      target = Vector2<Scalar>(in.gnss_velocity(0) - v * std::cos(psi), in.gnss_velocity(1) - v * std::sin(psi));
+      target = Vector2<Scalar>(in.gnss_velocity(0) - v * fast_cos(psi), in.gnss_velocity(1) - v * fast_sin(psi));
     }
     if (!published_started_) {
       published_ = target;
@@ -439,7 +439,7 @@ class SpsaWindTracker {
       published_ += dt / (e.publish_time_constant + dt) * (target - published_);
     }
     forecast_ << published_, vertical_;
-    theta_ = std::atan2(forecast_(1), forecast_(0));
+    theta_ = fast_atan2(forecast_(1), forecast_(0));
     b_ = forecast_.template head<2>().norm();
     h_ = vertical_;
     out.control = forecast_;

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "leeway/core/angles.hpp"
 #include "leeway/core/rotation.hpp"
 #include "leeway/core/scalar.hpp"
 #include "leeway/core/status.hpp"
@@ -201,7 +202,7 @@ class WindEkf {
     if (!(true_airspeed >= params_.airspeed_min && true_airspeed <= params_.airspeed_max)) {
       return Status::rejected_out_of_range;
     }
-    return init_from_triangle(ground_velocity, euler_from_quat(q).yaw, true_airspeed, Scalar(1));
+    return init_from_triangle(ground_velocity, yaw_from_quat(q), true_airspeed, Scalar(1));
   }
 
   /// Propagates over dt [s]. not_initialized before the first airspeed; rejected_non_finite,
@@ -268,7 +269,7 @@ class WindEkf {
     if (!reinit_in_stretch_ && true_airspeed >= params_.airspeed_min) {
       Quaternion<Scalar> q;
       if (normalized(attitude, q) != Status::ok) return Status::degenerate_geometry;
-      const Status ri = init_from_triangle(ground_velocity, euler_from_quat(q).yaw, true_airspeed, ekf_.state()(2));
+      const Status ri = init_from_triangle(ground_velocity, yaw_from_quat(q), true_airspeed, ekf_.state()(2));
       if (ri == Status::ok) {
         reinit_in_stretch_ = true;
         ++reinit_count_;
@@ -346,7 +347,7 @@ class WindEkf {
     // w = v - V d(psi), d = (cos, sin): dw/dv = I, dw/dpsi = V (sin, -cos), dw/dV = -d, so
     // P_w = var_v I + 2 var_psi V^2 t t^T + var_V d d^T with t = (sin, -cos) (written out: no
     // matrix temporaries on a small stack).
-    const Scalar c = std::cos(yaw), sn = std::sin(yaw);
+    const Scalar c = fast_cos(yaw), sn = fast_sin(yaw);
     const Scalar across = Scalar(2) * params_.initial_heading_variance * true_tas * true_tas;
     const Scalar along = params_.airspeed_variance;
     Covariance p = Covariance::Zero();

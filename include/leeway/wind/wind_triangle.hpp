@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "leeway/core/angles.hpp"
 #include "leeway/core/rotation.hpp"
 #include "leeway/core/scalar.hpp"
 #include "leeway/core/status.hpp"
@@ -36,8 +37,8 @@ struct Kinematics {
 /// V (cos a cos b, sin b, sin a cos b) (Stevens and Lewis 2003, 2.3).
 template <class Scalar>
 inline Vector3<Scalar> body_air_velocity(const AirData<Scalar>& a) noexcept {
-  const Scalar cb = std::cos(a.beta);
-  return a.true_airspeed * Vector3<Scalar>(std::cos(a.alpha) * cb, std::sin(a.beta), std::sin(a.alpha) * cb);
+  const Scalar cb = fast_cos(a.beta);
+  return a.true_airspeed * Vector3<Scalar>(fast_cos(a.alpha) * cb, fast_sin(a.beta), fast_sin(a.alpha) * cb);
 }
 
 namespace detail {
@@ -89,7 +90,7 @@ template <class Scalar>
   if (!is_finite(speed)) return Status::rejected_out_of_range;  // found by fuzz_wind_triangle
   if (!(speed > Scalar(0)) || !(v(0) > Scalar(0))) return Status::not_observable;
   out.true_airspeed = speed;
-  out.alpha = std::atan2(v(2), v(0));
+  out.alpha = fast_atan2(v(2), v(0));
   out.beta = std::asin(clamp(v(1) / speed, Scalar(-1), Scalar(1)));
   return Status::ok;
 }
