@@ -46,6 +46,20 @@ struct CovarianceBounds {
   EIGEN_ALWAYS_INLINE void apply(Eigen::Matrix<Scalar, Nx, Nx>& p) const noexcept {
     // Fast exit (unrolled fixed-size comparisons) when every variance is inside its bounds.
     if (inside(p.diagonal())) return;
+    enforce(p);
+  }
+
+ private:
+  // The bounding itself. Inlined into every caller when optimizing for speed (a floor that binds
+  // at every prediction makes it a hot path: out of line it cost the WindEkf cycle 15
+  // instructions on x86-64); one shared copy when optimizing for size (-Os defines
+  // __OPTIMIZE_SIZE__), where each inlined copy cost about 100 B of Cortex-M4F text.
+#if defined(__OPTIMIZE_SIZE__)
+  EIGEN_DONT_INLINE
+#else
+  EIGEN_ALWAYS_INLINE
+#endif
+  void enforce(Eigen::Matrix<Scalar, Nx, Nx>& p) const noexcept {
     for (int i = 0; i < Nx; ++i) {
       const Scalar d = p(i, i);
       if (d > variance_max(i)) {

@@ -222,7 +222,7 @@ class Spsa {
   /// An optimizer with these parameters; reset() must be called before ask()/tell()
   /// (minimize() does it).
   explicit Spsa(const Params& p = Params()) noexcept
-      : p_(p), schedule_(p.gains), source_(p.perturbation), rng_(p.seed), params_ok_(p.valid()) {
+      : p_(p), schedule_(p.gains), source_(p.perturbation), seeded_(p.seed), rng_(seeded_), params_ok_(p.valid()) {
     configure_derived();
   }
 
@@ -232,7 +232,8 @@ class Spsa {
     p_ = p;
     schedule_ = Schedule(p.gains);
     source_ = Perturbation(p.perturbation);
-    rng_ = Pcg32(p.seed);
+    seeded_ = Pcg32(p.seed);
+    rng_ = seeded_;
     params_ok_ = p.valid();
     configure_derived();
   }
@@ -283,7 +284,7 @@ class Spsa {
       hcount_ = 0;
     }
     source_.reset();
-    rng_ = Pcg32(p_.seed);
+    rng_ = seeded_;  // Pcg32(p_.seed), kept from configuration (the seeding is 64-bit arithmetic)
     theta_ = x0;
     grad_.setZero();
     step_.setZero();
@@ -863,6 +864,7 @@ class Spsa {
   Params p_;
   Schedule schedule_;
   Perturbation source_;
+  Pcg32 seeded_;  // the generator as Pcg32(p_.seed) leaves it
   Pcg32 rng_;
   bool params_ok_;
   bool bounded_ = false;
