@@ -149,11 +149,11 @@ TEMPLATE_TEST_CASE("yaw_from_quat is euler_from_quat's yaw bit for bit", "[rotat
   REQUIRE_NO_ALLOCATION({
     for (int i = 0; i < 20000; ++i) {
       Euler<S> e{uniform(rng, -pi<S>, pi<S>), uniform(rng, -half_pi<S>, half_pi<S>), uniform(rng, -pi<S>, pi<S>)};
-      if (i % 4 == 0) e.pitch = std::copysign(half_pi<S> - uniform(rng, S(0), S(2) * detail::gimbal_lock<S>), e.pitch);  // near the lock
+      if (i % 4 == 0) e.pitch = std::copysign(half_pi<S> - uniform(rng, S(0), S(2) * detail::gimbal_lock<S>()), e.pitch);  // near the lock
       Quaternion<S> q = quat_from_euler(e);
       if (i % 3 == 0) q.coeffs() = -q.coeffs();  // the same rotation
       const S c = detail::cos_pitch_from_dcm(q.toRotationMatrix()(0, 0), q.toRotationMatrix()(1, 0));
-      if (!(c > detail::gimbal_lock<S>)) ++lock_cases;
+      if (!(c > detail::gimbal_lock<S>())) ++lock_cases;
       REQUIRE(yaw_from_quat(q) == euler_from_quat(q).yaw);
     }
   });

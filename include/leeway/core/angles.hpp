@@ -197,6 +197,14 @@ inline Scalar fast_cos(Scalar x) noexcept {
   }
 }
 
+/// The unit vector (cos a, sin a) of a heading or course a [rad]: its north and east components,
+/// from one argument reduction.
+template <class Scalar>
+inline Vector2<Scalar> unit_vector(Scalar a) noexcept {
+  const SinCos<Scalar> sc = fast_sin_cos(a);
+  return Vector2<Scalar>(sc.cos, sc.sin);
+}
+
 /// Degrees to radians.
 template <class Scalar>
 constexpr Scalar deg_to_rad(Scalar deg) noexcept {

@@ -27,9 +27,8 @@ using Quaternion = Eigen::Quaternion<Scalar>;
 /// Rotation matrix body FRD -> NED of the 3-2-1 sequence: R = Rz(yaw) Ry(pitch) Rx(roll).
 template <class Scalar>
 inline Matrix3<Scalar> dcm_from_euler(const Euler<Scalar>& e) noexcept {
-  const Scalar sr = fast_sin(e.roll), cr = fast_cos(e.roll);
-  const Scalar sp = fast_sin(e.pitch), cp = fast_cos(e.pitch);
-  const Scalar sy = fast_sin(e.yaw), cy = fast_cos(e.yaw);
+  const SinCos<Scalar> rs = fast_sin_cos(e.roll), ps = fast_sin_cos(e.pitch), ys = fast_sin_cos(e.yaw);
+  const Scalar sr = rs.sin, cr = rs.cos, sp = ps.sin, cp = ps.cos, sy = ys.sin, cy = ys.cos;
   Matrix3<Scalar> r;
   r << cp * cy, sr * sp * cy - cr * sy, cr * sp * cy + sr * sy,  //
       cp * sy, sr * sp * sy + cr * cy, cr * sp * sy - sr * cy,   //
@@ -52,13 +51,15 @@ inline Scalar cos_pitch_from_dcm(Scalar r00, Scalar r10) noexcept {
 
 /// |cos(pitch)| at or below which euler_from_dcm treats the attitude as gimbal-locked.
 template <class Scalar>
-inline constexpr Scalar gimbal_lock = std::is_same_v<Scalar, float> ? Scalar(1e-3f) : Scalar(1e-6);
+constexpr Scalar gimbal_lock() noexcept {
+  return std::is_same_v<Scalar, float> ? Scalar(1e-3f) : Scalar(1e-6);
+}
 
 /// Yaw from the entries (0,0), (1,0), (0,1), (1,1) and |cos(pitch)|, as euler_from_dcm gives it.
 template <class Scalar>
 inline Scalar yaw_from_dcm(Scalar r00, Scalar r10, Scalar r01, Scalar r11, Scalar cp) noexcept {
   // At pitch = +-90 deg: r(0,1) = -sin(yaw -/+ roll), r(1,1) = cos(yaw -/+ roll).
-  return cp > gimbal_lock<Scalar> ? fast_atan2(r10, r00) : fast_atan2(-r01, r11);
+  return cp > gimbal_lock<Scalar>() ? fast_atan2(r10, r00) : fast_atan2(-r01, r11);
 }
 
 }  // namespace detail
@@ -71,7 +72,7 @@ inline Euler<Scalar> euler_from_dcm(const Matrix3<Scalar>& r) noexcept {
   Euler<Scalar> e;
   const Scalar cp = detail::cos_pitch_from_dcm(r(0, 0), r(1, 0));
   e.pitch = fast_atan2(-r(2, 0), cp);
-  e.roll = cp > detail::gimbal_lock<Scalar> ? fast_atan2(r(2, 1), r(2, 2)) : Scalar(0);
+  e.roll = cp > detail::gimbal_lock<Scalar>() ? fast_atan2(r(2, 1), r(2, 2)) : Scalar(0);
   e.yaw = detail::yaw_from_dcm(r(0, 0), r(1, 0), r(0, 1), r(1, 1), cp);
   return e;
 }
@@ -80,9 +81,8 @@ inline Euler<Scalar> euler_from_dcm(const Matrix3<Scalar>& r) noexcept {
 template <class Scalar>
 inline Quaternion<Scalar> quat_from_euler(const Euler<Scalar>& e) noexcept {
   const Scalar h = Scalar(0.5);
-  const Scalar sr = fast_sin(h * e.roll), cr = fast_cos(h * e.roll);
-  const Scalar sp = fast_sin(h * e.pitch), cp = fast_cos(h * e.pitch);
-  const Scalar sy = fast_sin(h * e.yaw), cy = fast_cos(h * e.yaw);
+  const SinCos<Scalar> rs = fast_sin_cos(h * e.roll), ps = fast_sin_cos(h * e.pitch), ys = fast_sin_cos(h * e.yaw);
+  const Scalar sr = rs.sin, cr = rs.cos, sp = ps.sin, cp = ps.cos, sy = ys.sin, cy = ys.cos;
   return Quaternion<Scalar>(cr * cp * cy + sr * sp * sy,   // w
                             sr * cp * cy - cr * sp * sy,   // x
                             cr * sp * cy + sr * cp * sy,   // y

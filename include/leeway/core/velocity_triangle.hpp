@@ -15,7 +15,7 @@ namespace leeway {
 /// Horizontal air velocity (north, east) of an aircraft at `heading` [rad] and `airspeed` [m/s].
 template <class Scalar>
 inline Vector2<Scalar> air_velocity(Scalar heading, Scalar airspeed) noexcept {
-  return Vector2<Scalar>(airspeed * fast_cos(heading), airspeed * fast_sin(heading));
+  return airspeed * unit_vector(heading);
 }
 
 /// Forward triangle: ground velocity = air velocity + wind.
@@ -52,7 +52,8 @@ template <class Scalar>
                                                CourseSolution<Scalar>& out) noexcept {
   if (!all_finite(course, airspeed, wind)) return Status::rejected_non_finite;
   if (!(airspeed > Scalar(0))) return Status::rejected_out_of_range;
-  const Scalar sc = fast_sin(course), cc = fast_cos(course);
+  const SinCos<Scalar> sc_course = fast_sin_cos(course);
+  const Scalar sc = sc_course.sin, cc = sc_course.cos;
   const Scalar w_cross = -wind(0) * sc + wind(1) * cc;
   const Scalar w_along = wind(0) * cc + wind(1) * sc;
   const Scalar ratio = -w_cross / airspeed;

@@ -138,7 +138,7 @@ class Npfg {
   [[nodiscard]] Status course_to_heading(Scalar course, const Vector2<Scalar>& wind,
                                          NpfgHeading<Scalar>& out) const noexcept {
     if (!is_finite(course)) return Status::rejected_non_finite;
-    return course_to_heading(Vector2<Scalar>(fast_cos(course), fast_sin(course)), wind, out);
+    return course_to_heading(unit_vector(course), wind, out);
   }
 
   /// Stage 3: lateral acceleration from the heading error, (4 pi damping / period) V sin(err),
@@ -148,8 +148,8 @@ class Npfg {
                                                 Scalar& accel) const noexcept {
     if (!all_finite(heading_command, heading, speed, period)) return Status::rejected_non_finite;
     if (!(speed > Scalar(0)) || !(period > Scalar(0))) return Status::rejected_out_of_range;
-    const Scalar a = loop(Vector2<Scalar>(fast_cos(heading_command), fast_sin(heading_command)),
-                          Vector2<Scalar>(fast_cos(heading), fast_sin(heading)), speed, period);
+    const Scalar a = loop(unit_vector(heading_command),
+                          unit_vector(heading), speed, period);
     if (!is_finite(a)) return Status::rejected_out_of_range;  // a tiny period or huge speed overflows
     accel = a;
     return Status::ok;
@@ -217,7 +217,7 @@ class Npfg {
     Scalar a_fb;
     if (use_wind) {
       heading_stage(out.course.bearing, w, out.heading);
-      a_fb = loop(out.heading.air_direction, Vector2<Scalar>(fast_cos(heading), fast_sin(heading)), airspeed,
+      a_fb = loop(out.heading.air_direction, unit_vector(heading), airspeed,
                   out.course.adapted_period);
     } else {
       const Scalar speed = std::sqrt(gs2);
@@ -255,7 +255,8 @@ class Npfg {
     const Scalar period = adapt_period(vg, va, ws, e, pp.curvature, feas_track);
     const Scalar bound = track_error_bound(vg, period * params_.damping);
     const Scalar look = look_ahead(e / bound);
-    const Scalar sl = fast_sin(look), cl = fast_cos(look);
+    const SinCos<Scalar> sc_look = fast_sin_cos(look);
+    const Scalar sl = sc_look.sin, cl = sc_look.cos;
     const Scalar proximity = sl * sl;
     // Toward the path across it (cos) and along the tangent (sin).
     const Scalar side = pp.cross_track < Scalar(0) ? Scalar(-1) : Scalar(1);

@@ -113,7 +113,7 @@ struct ArcPath {
 
   /// Point on the arc at bearing `angle` from the centre.
   Vector2<Scalar> point_at(Scalar angle) const noexcept {
-    return orbit.center + orbit.radius * Vector2<Scalar>(fast_cos(angle), fast_sin(angle));
+    return orbit.center + orbit.radius * unit_vector(angle);
   }
   /// Start point.
   Vector2<Scalar> start() const noexcept { return point_at(start_angle); }

@@ -128,7 +128,8 @@ class VectorFieldGuidance {
       return;
     }
     // The wind wins: hold the crab that cancels as much crosswind as the airspeed can.
-    const Scalar sc = fast_sin(out.course_command), cc = fast_cos(out.course_command);
+    const SinCos<Scalar> sc_course = fast_sin_cos(out.course_command);
+    const Scalar sc = sc_course.sin, cc = sc_course.cos;
     const Scalar w_cross = -wind(0) * sc + wind(1) * cc;
     const Scalar crab = std::asin(clamp(-w_cross / airspeed, Scalar(-1), Scalar(1)));
     out.crab = crab;
