@@ -2,93 +2,14 @@
 # text/data/bss of the whole ELFs (arm-none-eabi-size, libm and startup included), the complete
 # 10 Hz step as the text of the step-only ELF minus the same program with the same set-up but no
 # step call (STEP_SETUP), cross-checked by the code reachable from the step's entry in the call
-# graph of the disassembly (OBJDUMP), each block as the text of an ELF calling only it minus a baseline ELF
-# without it, and the stack high-water mark of the complete 10 Hz step measured in QEMU on a
-# painted stack (the whole call tree, library calls included).
+# graph of the disassembly (OBJDUMP), each block as the text of an ELF calling only it minus a
+# baseline ELF without it and as the code reachable from its step function, and the stack
+# high-water mark of the complete 10 Hz step measured in QEMU on a painted stack (the whole
+# call tree, library calls included).
 include(${CMAKE_CURRENT_LIST_DIR}/LeewayQemu.cmake)
 
 cmake_policy(SET CMP0057 NEW)
-# leeway_reachable_text(<elf> <root symbol> <out var> <libc out var>): text bytes of every
-# function and table reachable from <root> in the ELF's disassembly (branch targets and
-# literal-pool words that hold a symbol's address), the root included: the code a call of
-# <root> can execute, with the libm it shares with the rest of the program. <libc out var>: the
-# part in C-named symbols other than the root (newlib: libm, memcpy, ...). Needs OBJDUMP, NM, SIZE.
-function(leeway_reachable_text elf root out_var libc_var)
-  # Symbols at or above the lowest RAM section (.data, .bss) are not text.
-  execute_process(COMMAND ${SIZE} -A -d ${elf} OUTPUT_VARIABLE sections)
-  set(ram_start 4294967295)
-  string(REPLACE "\n" ";" sections "${sections}")
-  foreach(line IN LISTS sections)
-    if(line MATCHES "^\\.(data|bss)[ \t]+[0-9]+[ \t]+([0-9]+)" AND CMAKE_MATCH_2 LESS ram_start)
-      set(ram_start ${CMAKE_MATCH_2})
-    endif()
-  endforeach()
-  execute_process(COMMAND ${NM} -S --defined-only ${elf} OUTPUT_VARIABLE syms RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "nm failed on ${elf}")
-  endif()
-  string(REPLACE "\n" ";" syms "${syms}")
-  foreach(line IN LISTS syms)
-    if(line MATCHES "^([0-9a-f]+) ([0-9a-f]+) ([tTwWrRvV]) (.+)$")
-      set(name "${CMAKE_MATCH_4}")
-      math(EXPR size "0x${CMAKE_MATCH_2}")
-      math(EXPR addr "(0x${CMAKE_MATCH_1} / 2) * 2")  # the Thumb bit cleared
-      if(addr LESS ram_start)
-        set(size_${name} ${size})
-        set(at_${addr} "${name}")
-      endif()
-    endif()
-  endforeach()
-  execute_process(COMMAND ${OBJDUMP} -d --no-show-raw-insn ${elf} OUTPUT_VARIABLE dis RESULT_VARIABLE rc)
-  if(NOT rc EQUAL 0)
-    message(FATAL_ERROR "objdump failed on ${elf}")
-  endif()
-  # Semicolons in operands (comments) would split list items: drop them first.
-  string(REPLACE ";" "," dis "${dis}")
-  string(REPLACE "\n" ";" dis "${dis}")
-  set(cur "")
-  foreach(line IN LISTS dis)
-    if(line MATCHES "^[0-9a-f]+ <([^>]+)>:$")
-      set(cur "${CMAKE_MATCH_1}")
-      set(calls_${cur} "")
-    elseif(NOT cur STREQUAL "")
-      if(line MATCHES "\t[a-z][a-z.]*\t[^<]*[0-9a-f]+ <([^>+]+)>")
-        if(NOT CMAKE_MATCH_1 STREQUAL cur)
-          list(APPEND calls_${cur} "${CMAKE_MATCH_1}")
-        endif()
-      elseif(line MATCHES "\t\\.word\t0x([0-9a-f]+)")
-        math(EXPR w "(0x${CMAKE_MATCH_1} / 2) * 2")
-        if(DEFINED at_${w})
-          list(APPEND calls_${cur} "${at_${w}}")
-        endif()
-      endif()
-    endif()
-  endforeach()
-  set(todo "${root}")
-  set(seen "")
-  set(total 0)
-  set(libc 0)
-  while(todo)
-    list(POP_BACK todo fn)
-    if("${fn}" IN_LIST seen)
-      continue()
-    endif()
-    list(APPEND seen "${fn}")
-    if(DEFINED size_${fn})
-      math(EXPR total "${total} + ${size_${fn}}")
-      if(NOT fn MATCHES "^_Z" AND NOT fn STREQUAL root)
-        math(EXPR libc "${libc} + ${size_${fn}}")
-      endif()
-    endif()
-    foreach(c IN LISTS calls_${fn})
-      if(NOT "${c}" IN_LIST seen)
-        list(APPEND todo "${c}")
-      endif()
-    endforeach()
-  endwhile()
-  set(${out_var} ${total} PARENT_SCOPE)
-  set(${libc_var} ${libc} PARENT_SCOPE)
-endfunction()
+include(${CMAKE_CURRENT_LIST_DIR}/LeewayReachable.cmake)
 
 function(elf_sizes elf out_var)
   execute_process(COMMAND ${SIZE} -A -d ${elf} OUTPUT_VARIABLE out RESULT_VARIABLE rc)
@@ -134,7 +55,7 @@ if(NOT rc EQUAL 0 OR NOT run MATCHES "stack high-water of the 10 Hz step: ([0-9]
 endif()
 set(high_water "${CMAKE_MATCH_1}")
 
-set(md "| Cortex-M4F, -Os | text [B] | data [B] | bss [B] |\n")
+set(md "| Cortex-M4F, -Os, LTO | text [B] | data [B] | bss [B] |\n")
 string(APPEND md "|---|---:|---:|---:|\n")
 string(APPEND md "| HIL firmware ELF (autopilot step + simulated aircraft on the chip; startup, newlib-nano, libm; the 16 KB stack region not counted) | ${fw_text} | ${fw_data} | ${fw_bss} |\n")
 string(APPEND md "| self-test ELF (all layers' checks) | ${st_text} | ${st_data} | ${st_bss} |\n")
@@ -143,20 +64,31 @@ string(APPEND md "| step-setup ELF (the same program: set-up, plan, set_params, 
 string(APPEND md "| **the complete 10 Hz step** (step-only ELF minus step-setup ELF: the code the step pulls in, libm included) | **${step_text}** | | |\n")
 leeway_reachable_text(${STEP_ONLY} leeway_step_10hz reach_text reach_libc)
 string(APPEND md "| the complete 10 Hz step, cross-check: all code reachable from `leeway_step_10hz` in the step-only ELF's call graph (also what it shares with the set-up; ${reach_libc} B of it newlib: libm, memcpy) | ${reach_text} | | |\n")
-# Per block: an ELF calling only that block (examples/mcu/block_size.cpp) minus the baseline.
+# Per block: an ELF calling only that block (examples/mcu/block_size.cpp) minus the baseline,
+# and the code reachable from the block's step function (leeway_block_step) in that ELF.
+string(APPEND md "\n| block, Cortex-M4F, -Os, LTO | its ELF minus the baseline [B] (code, Eigen, libm; construction and set-up included) | its 10 Hz step [B] (code reachable from `leeway_block_step`) | bss [B] |\n")
+string(APPEND md "|---|---:|---:|---:|\n")
 foreach(entry IN LISTS BLOCKS)
   if(NOT entry MATCHES "^([a-z_]+)=(.+)$")
     message(FATAL_ERROR "bad BLOCKS entry '${entry}'")
   endif()
   set(block "${CMAKE_MATCH_1}")
-  elf_sizes(${CMAKE_MATCH_2} blk)
+  set(block_elf "${CMAKE_MATCH_2}")
+  elf_sizes(${block_elf} blk)
   list(GET blk 0 blk_text)
   list(GET blk 2 blk_bss)
   math(EXPR blk_code "${blk_text} - ${bl_text}")
-  string(APPEND md "| block `${block}` alone (its ELF minus the baseline: code, Eigen and the libm it pulls in) | ${blk_code} | | ${blk_bss} |\n")
+  leeway_reachable_text(${block_elf} leeway_block_step blk_step blk_libc)
+  if(block STREQUAL "issue_list")
+    set(label "**the issue's list together**: triangle, WindEkf, tracker, NPFG, holds (no position filter, no mission logic)")
+    set(blk_step "**${blk_step}**")
+  else()
+    set(label "`${block}`")
+  endif()
+  string(APPEND md "| ${label} | ${blk_code} | ${blk_step} | ${blk_bss} |\n")
 endforeach()
-# -fstack-usage: the own frame of the step's entry function.
-file(GLOB su_files "${OBJ_DIR}/*.su")
+# -fstack-usage at link time (LTO): the own frame of the step's entry function.
+file(GLOB su_files "${STEP_ONLY}.ltrans*.su")
 set(frame "?")
 foreach(f IN LISTS su_files)
   file(READ ${f} t)

@@ -21,17 +21,16 @@
 #include "synthetic_flight.hpp"
 
 #ifndef LEEWAY_BLOCK
-#error "define LEEWAY_BLOCK (1 triangle, 2 WindEkf, 3 tracker, 4 GNSS-only, 5 position filter, 6 NPFG, 7 holds)"
+#error "define LEEWAY_BLOCK (1 triangle, 2 WindEkf, 3 tracker, 4 GNSS-only, 5 position filter, 6 NPFG, 7 holds, 8 the issue's list: 1, 2, 3, 6, 7 together)"
 #endif
 
 namespace {
 using S = float;
 using namespace leeway;
 
-// The block under measurement: one call per 10 Hz step; returns ok steps and leaves a result
-// whose error against the synthetic truth the caller checks.
-struct Block {
-#if LEEWAY_BLOCK == 1
+// The blocks: one call per 10 Hz step; each returns ok steps and leaves a result whose error
+// against the synthetic truth the caller checks. LEEWAY_BLOCK picks the one under measurement.
+struct TriangleBlock {
   static constexpr const char* name = "3-D wind triangle";
   Vector3<S> wind = Vector3<S>::Zero();
   bool step(const AutopilotReadings<S>& in) {
@@ -41,7 +40,9 @@ struct Block {
                               Vector3<S>(Vector3<S>::Zero()), air, wind) == Status::ok;
   }
   Vector2<S> result() const { return wind.head<2>(); }
-#elif LEEWAY_BLOCK == 2
+};
+
+struct WindEkfBlock {
   static constexpr const char* name = "WindEkf";
   WindEkf<S> ekf;
   bool step(const AutopilotReadings<S>& in) {
@@ -54,7 +55,9 @@ struct Block {
     return ok;
   }
   Vector2<S> result() const { return ekf.wind(); }
-#elif LEEWAY_BLOCK == 3
+};
+
+struct TrackerBlock {
   static constexpr const char* name = "SPSA wind tracker (engineered)";
   SpsaWindTracker<S, 64, false> tracker;  // as the step-only firmware: no paper form compiled in
   TrackerOutput<S> out;
@@ -71,7 +74,9 @@ struct Block {
     return tracker.step(r, S(0.1f), out) == Status::ok;
   }
   Vector2<S> result() const { return out.wind.head<2>(); }
-#elif LEEWAY_BLOCK == 4
+};
+
+struct GnssOnlyBlock {
   static constexpr const char* name = "GNSS-only wind estimator";
   GnssWindEstimator<S> est;
   Vector2<S> wind = Vector2<S>::Zero();
@@ -82,7 +87,9 @@ struct Block {
     return est.estimate(wind, airspeed) == Status::ok;  // ok once the orbit made it observable
   }
   Vector2<S> result() const { return wind; }
-#elif LEEWAY_BLOCK == 5
+};
+
+struct PositionFilterBlock {
   static constexpr const char* name = "position filter";
   PositionFilter<S> filter;
   Vector2<S> first{Vector2<S>::Zero()};
@@ -99,7 +106,9 @@ struct Block {
   }
   // The filter's position error, offset by the wind so that the caller's check applies.
   Vector2<S> result() const { return error + mcu::SyntheticFlight().wind(); }
-#elif LEEWAY_BLOCK == 6
+};
+
+struct NpfgBlock {
   static constexpr const char* name = "NPFG (line)";
   Npfg<S> npfg;
   LinePath<S> line{Vector2<S>(S(-1000), S(0)), Vector2<S>(S(1000), S(0))};
@@ -114,7 +123,9 @@ struct Block {
                       std::abs(out.roll_setpoint) <= npfg.params().roll_limit;
     return sane ? mcu::SyntheticFlight().wind() : Vector2<S>(S(100), S(100));
   }
-#elif LEEWAY_BLOCK == 7
+};
+
+struct HoldsBlock {
   static constexpr const char* name = "heading, altitude and airspeed holds";
   HeadingHold<S> heading;
   AltitudeHold<S> altitude;
@@ -132,13 +143,58 @@ struct Block {
     const bool sane = std::isfinite(roll) && std::isfinite(alt_out.climb_rate_air) && std::isfinite(spd_out.throttle);
     return sane ? mcu::SyntheticFlight().wind() : Vector2<S>(S(100), S(100));
   }
+};
+
+// The issue's list together, as one program: triangle, WindEkf, tracker, NPFG and the holds,
+// each fed the same readings (no autopilot around them: no position filter, no mission).
+struct IssueListBlock {
+  static constexpr const char* name = "issue list: triangle, WindEkf, tracker, NPFG, holds";
+  TriangleBlock triangle;
+  WindEkfBlock ekf;
+  TrackerBlock tracker;
+  NpfgBlock npfg;
+  HoldsBlock holds;
+  bool step(const AutopilotReadings<S>& in) {
+    const bool a = triangle.step(in), b = ekf.step(in), c = tracker.step(in), d = npfg.step(in), e = holds.step(in);
+    return a && b && c && d && e;
+  }
+  // The tracker's wind, when every other block's result passes its own block's check.
+  Vector2<S> result() const {
+    const Vector2<S> truth = mcu::SyntheticFlight().wind();
+    const bool sane = (triangle.result() - truth).norm() < S(1) && (ekf.result() - truth).norm() < S(1) &&
+                      (npfg.result() - truth).norm() < S(1) && (holds.result() - truth).norm() < S(1);
+    return sane ? tracker.result() : Vector2<S>(S(100), S(100));
+  }
+};
+
+#if LEEWAY_BLOCK == 1
+using Block = TriangleBlock;
+#elif LEEWAY_BLOCK == 2
+using Block = WindEkfBlock;
+#elif LEEWAY_BLOCK == 3
+using Block = TrackerBlock;
+#elif LEEWAY_BLOCK == 4
+using Block = GnssOnlyBlock;
+#elif LEEWAY_BLOCK == 5
+using Block = PositionFilterBlock;
+#elif LEEWAY_BLOCK == 6
+using Block = NpfgBlock;
+#elif LEEWAY_BLOCK == 7
+using Block = HoldsBlock;
+#elif LEEWAY_BLOCK == 8
+using Block = IssueListBlock;
 #else
 #error "unknown LEEWAY_BLOCK"
 #endif
-};
 
 Block g_block;
 }  // namespace
+
+// The block's 10 Hz step as a function of its own: the report's second figure per block is the
+// code reachable from it (the step alone, without the block's construction and set-up).
+extern "C" __attribute__((noinline)) bool leeway_block_step(const leeway::AutopilotReadings<float>& in) {
+  return g_block.step(in);
+}
 
 extern "C" int app_main() {
   mcu::write("leeway block-size firmware: ");
@@ -146,7 +202,7 @@ extern "C" int app_main() {
   mcu::write("\n");
   mcu::SyntheticFlight flight;
   int ok_steps = 0;
-  for (int k = 0; k < 600; ++k) ok_steps += g_block.step(flight.next()) ? 1 : 0;
+  for (int k = 0; k < 600; ++k) ok_steps += leeway_block_step(flight.next()) ? 1 : 0;
   const float err = (g_block.result() - flight.wind()).norm();
   char buf[16];
   mcu::write("ok steps: ");

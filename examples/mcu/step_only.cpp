@@ -69,8 +69,9 @@ extern "C" int app_main() {
   mcu::write("wind error [m/s]: ");
   mcu::write(selftest::format_float(buf, err));
   mcu::write("\n");
-  // The orbit makes wind and air-data errors observable: the published wind within 0.5 m/s.
-  const bool pass = ok_steps > 1100 && err < 0.5f;
+  // The orbit makes wind and air-data errors observable: the published wind within 0.5 m/s; and
+  // issue #3's stack budget, 1 KB for the whole call tree of the step.
+  const bool pass = ok_steps > 1100 && err < 0.5f && used_max <= 1024u;
   mcu::write(pass ? "1 passed, 0 failed\n" : "0 passed, 1 failed\n");
   return pass ? 0 : 1;
 #endif
