@@ -162,7 +162,7 @@ TEST_CASE("float wrap_pi and wrap_two_pi equal the std::remainder forms bit for 
   CHECK(std::isnan(wrap_two_pi(-std::numeric_limits<float>::infinity())));
 }
 
-TEST_CASE("fast_sin_cos follows sin and cos within 1e-7 in float up to 65536 rad", "[core][angles]") {
+TEST_CASE("fast_sin_cos follows sin and cos within 1e-7 in float up to 65536 rad and stays finite beyond", "[core][angles]") {
   // Bound: the polynomials' series error (below 2e-8 on [-pi/4, pi/4], from the fit) plus the
   // rounding of the result (half an ulp of 1, 6e-8) and of about 6 operations on the reduced
   // argument, which the Cody-Waite split keeps exact up to |k| < 2^16; measured 9.2e-8 (CAPTURE).
@@ -198,12 +198,22 @@ TEST_CASE("fast_sin_cos follows sin and cos within 1e-7 in float up to 65536 rad
     CHECK(fast_sin(-x) == -fast_sin(x));
     CHECK(fast_cos(-x) == fast_cos(x));
   }
-  // Beyond the bound, and NaN or infinity: NaN for both.
-  for (float x : {65536.5f, -1e7f, std::numeric_limits<float>::infinity(), std::numeric_limits<float>::quiet_NaN()}) {
+  // Beyond the bound: the value at the exact float remainder by 2 pi, finite and in [-1, 1], with
+  // the phase error of the float 2 pi (|x| 2.8e-8 rad, so at most 1e-3 at 3e4 turns); NaN or
+  // infinity: NaN for both.
+  for (float x : {65536.5f, -1e7f, 3.0e5f, std::numeric_limits<float>::max()}) {
+    const SinCos<float> sc = fast_sin_cos(x);
+    CHECK(sc.sin == fast_sin_cos(wrap_pi(x)).sin);
+    CHECK(sc.cos == fast_sin_cos(wrap_pi(x)).cos);
+    CHECK(std::abs(sc.sin) <= 1.0f);
+    CHECK(std::abs(sc.cos) <= 1.0f);
+  }
+  CHECK(std::abs(static_cast<double>(fast_sin(2.0e5f)) - std::sin(2.0e5)) < 2.0e5 * 3e-8);  // 5.6e-3 measured
+  for (float x : {std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+                  std::numeric_limits<float>::quiet_NaN()}) {
     CHECK(std::isnan(fast_sin(x)));
     CHECK(std::isnan(fast_cos(x)));
   }
-  CHECK_FALSE(std::isnan(fast_sin(max_fast_trig_argument<float>)));
   // double is std.
   for (double x : {-3.0, 0.2, 1e6}) {
     CHECK(fast_sin(x) == std::sin(x));

@@ -30,7 +30,7 @@ void checks_core(Runner& r) {
   r.near(sc.cos, S(-0.801143587f), 1.5e-7f, "fast_cos(2.5)");
   r.near(fast_sin(S(-1000)), S(-0.826879561f), 1.5e-7f, "fast_sin(-1000)");
   r.near(fast_cos(S(30000)), S(-0.596429527f), 1.5e-7f, "fast_cos(30000)");
-  r.check(!(fast_sin(S(1e6f)) == fast_sin(S(1e6f))), "fast_sin beyond 65536 rad is NaN");
+  r.check(fast_sin(S(1e6f)) == fast_sin(wrap_pi(S(1e6f))), "fast_sin beyond 65536 rad: at the wrapped angle");
   r.near(fast_atan2(S(-1), S(-1)), S(-3) * pi<S> / S(4), 4e-7f, "fast_atan2(-1, -1) = -3 pi/4");
   r.near(fast_atan2(S(0), S(-2)), pi<S>, 4e-7f, "fast_atan2(0, -2) = pi");
   r.near(fast_atan2(S(3), S(0)), half_pi<S>, 4e-7f, "fast_atan2(3, 0) = pi/2");

@@ -134,7 +134,7 @@ inline Scalar fast_atan2(Scalar y, Scalar x) noexcept {
   }
 }
 
-/// Largest |x| [rad] fast_sin_cos accepts in float.
+/// Largest |x| [rad] for which fast_sin_cos keeps its 1e-7 accuracy in float.
 template <class Scalar>
 inline constexpr Scalar max_fast_trig_argument = Scalar(65536);
 
@@ -149,15 +149,20 @@ struct SinCos {
 /// Waite's three-part pi/2 (parts of 8, 8 and 24 bits, so k times the first two is exact for
 /// |k| < 2^16), then degree-7 sine and degree-8 cosine polynomials on [-pi/4, pi/4] (our own
 /// Chebyshev fits, series error below 2e-8); within 1e-7 of the true values for
-/// |x| <= max_fast_trig_argument (tests/core/angles_test.cpp); beyond it, and for NaN or +-inf,
-/// both are NaN (an angle of 65536 rad is a defect upstream, not a heading). The sign of zero is
-/// kept by the sine. double: std::sin and std::cos.
+/// |x| <= max_fast_trig_argument (tests/core/angles_test.cpp). Beyond it x is first wrapped by
+/// the exact remainder by the float 2 pi (wrap_pi), so every finite x gives a finite result in
+/// [-1, 1] whose phase is off by the float 2 pi's error, |x| 2.8e-8 rad (an angle beyond 65536
+/// rad is a defect upstream, not a heading, but it must not make a filter's loss non-finite);
+/// NaN and +-inf give NaN. The sign of zero is kept by the sine. double: std::sin and std::cos.
 template <class Scalar>
 inline SinCos<Scalar> fast_sin_cos(Scalar x) noexcept {
   if constexpr (std::is_same_v<Scalar, float>) {
     if (!(std::abs(x) <= max_fast_trig_argument<float>)) {
-      const float nan = std::numeric_limits<float>::quiet_NaN();
-      return {nan, nan};
+      if (!std::isfinite(x)) {
+        const float nan = std::numeric_limits<float>::quiet_NaN();
+        return {nan, nan};
+      }
+      x = detail::remainder_two_pi(x);
     }
     if (x == 0.0f) return {x, 1.0f};  // keeps the sign of zero
     const float k = detail::nearest_integer(x * 0.636619772f);  // x / (pi / 2)
