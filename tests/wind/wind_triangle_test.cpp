@@ -1,4 +1,4 @@
-// The 3-D wind triangle: the known answers that pin the conventions (DESIGN.md), round trips
+// The 3-D wind triangle: the known answers that pin the conventions (docs/design.md), round trips
 // with its inverse at random attitudes, the Pitot-only case on the core 2-D triangle, the
 // rejections, and the ISA density and airspeed conversions.
 #include <cmath>

@@ -1,5 +1,5 @@
 // Angle helpers: wrapping to (-pi, pi] and [0, 2pi), signed shortest difference, deg/rad, and
-// the trigonometry of the hot paths. Headings and courses are from north, clockwise (DESIGN.md).
+// the trigonometry of the hot paths. Headings and courses are from north, clockwise (docs/design.md).
 // Wrapping is the exact IEEE remainder by 2 pi, so multiples of 2 pi wrap to exactly 0; NaN and
 // +-Inf give NaN. float has its own exact remainder, sine, cosine and arc tangents (no libm:
 // on a Cortex-M4F newlib's sinf/cosf/atan2f/remainderf cost about 5 KB of text); double uses std.

@@ -1,5 +1,5 @@
 // Frames and rotations: Euler 3-2-1 (yaw, pitch, roll) <-> rotation matrix <-> quaternion,
-// all describing the body FRD frame relative to NED, so R * v_body = v_ned (DESIGN.md).
+// all describing the body FRD frame relative to NED, so R * v_body = v_ned (docs/design.md).
 // Near gimbal lock (|pitch| -> pi/2) only yaw -/+ roll is defined; roll is then set to 0.
 #pragma once
 

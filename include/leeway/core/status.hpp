@@ -1,6 +1,6 @@
 // leeway::Status: the one result code of the whole library.
 // Every function that takes measurements or parameters returns a [[nodiscard]] Status; on
-// anything but Status::ok the block's state is left exactly as it was (DESIGN.md).
+// anything but Status::ok the block's state is left exactly as it was (docs/design.md).
 #pragma once
 
 #include <cstdint>

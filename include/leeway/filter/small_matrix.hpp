@@ -1,7 +1,7 @@
 // Small fixed-size matrix kernels of the filters: closed-form inverses up to 4x4 (adjugate /
 // cofactor expansion, Cramer's rule), a Cholesky factorization that reports failure through
 // Status, and in-place symmetrization. No Eigen decomposition is used, so nothing here can
-// pull malloc into a Cortex-M build (DESIGN.md: no LLT/LDLT/LU with a matrix right-hand side).
+// pull malloc into a Cortex-M build (docs/design.md: no LLT/LDLT/LU with a matrix right-hand side).
 #pragma once
 
 #include <cmath>

@@ -4,7 +4,7 @@
 // model mismatch of the velocity triangle, on the generic leeway::Spsa in tracking mode).
 // NED, SI, radians; the wind is where the air goes; altitudes are up.
 //
-// Paper form, as printed (DESIGN.md's reading): estimates theta (direction), b (strength),
+// Paper form, as printed (docs/design.md's reading): estimates theta (direction), b (strength),
 // h (vertical) start at 0; every step draws Delta_t, three independent +-beta; the control is
 // u_t = u^_{t-1} + Delta_t; then theta -= alpha1 Delta1 eps_theta, b -= alpha2 Delta2 eps_b,
 // h -= alpha3 Delta3 eps_h with eps_theta = wrap(wanted course - GNSS course), eps_b = the

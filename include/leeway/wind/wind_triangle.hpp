@@ -1,5 +1,5 @@
 // The 3-D wind triangle after Bange / Lenschow (Lenschow 1986, "Probing the Atmospheric
-// Boundary Layer"; the paper's equation): w_e = v_e + T_el (u_l + Omega_l x O), read with DESIGN.md's
+// Boundary Layer"; the paper's equation): w_e = v_e + T_el (u_l + Omega_l x O), read with docs/design.md's
 // conventions: u_l is the air flow at the probe relative to the aircraft (pointing AFT, body
 // FRD, u_l = -V (cos a cos b, sin b, sin a cos b)), T_el is body-to-NED, Omega_l the body rates,
 // O the probe position relative to the GNSS antenna. Its inverse gives what the probe reads.
