@@ -23,7 +23,7 @@ Scenario base(const std::string& name, const std::string& description) {
   SurveyParams<double> sp;
   sp.line_spacing = 80;
   sp.line_heading = 0;
-  sp.airspeed = 20;  // plan turns for a ground speed up to 20 m/s (tail wind)
+  sp.ground_speed = 20;  // plan turns for a ground speed up to 20 m/s (tail wind)
   sp.bank_limit = deg_to_rad(25.0);
   sp.overshoot = 0;
   Mission m;

@@ -64,7 +64,7 @@ leeway::Status setup() {
   using namespace leeway;
   SurveyParams<S> sp;
   sp.line_spacing = S(80);
-  sp.airspeed = S(20);
+  sp.ground_speed = S(20);
   sp.bank_limit = deg_to_rad(S(25));
   Status st = plan_survey_rectangle<S, 16>(Vector2<S>(S(0), S(0)), S(600), S(240), sp, g_plan);
   if (st != Status::ok) return st;

@@ -36,7 +36,7 @@ TEMPLATE_TEST_CASE("NPFG flies a survey plan: turns flyable, lines held", "[guid
   SurveyParams<S> sp;
   sp.line_spacing = S(120);
   sp.line_heading = deg_to_rad(S(30));
-  sp.airspeed = S(18);                    // planned with margin above the 15 m/s flown
+  sp.ground_speed = S(18);                // planned with margin above the 15 m/s flown
   sp.bank_limit = deg_to_rad(S(30));      // R_min = 57.2 m; NPFG may bank to 50 deg
   sp.overshoot = S(60);
   SurveyPlan<S, 64> plan;

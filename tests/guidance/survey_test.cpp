@@ -98,7 +98,7 @@ TEMPLATE_TEST_CASE("survey of a rectangle, wide spacing: U-turns of radius R_min
   SurveyParams<S> params;
   params.line_spacing = S(80);
   params.line_heading = deg_to_rad(S(30));
-  params.airspeed = S(18);
+  params.ground_speed = S(18);
   params.bank_limit = deg_to_rad(S(30));  // R_min = 324 / (9.80665 tan 30 deg) = 57.2249 m
   params.line_spacing = S(120);           // d = 120 >= 2 R_min = 114.4: quarter, straight, quarter
   SurveyPlan<S, 64> plan;
@@ -123,7 +123,7 @@ TEMPLATE_TEST_CASE("survey of a polygon, tight spacing: bulb turns never below R
   SurveyParams<S> params;
   params.line_spacing = S(40);  // d = 40 < 2 R_min
   params.line_heading = deg_to_rad(S(-20));
-  params.airspeed = S(20);
+  params.ground_speed = S(20);
   params.bank_limit = deg_to_rad(S(35));  // R_min = 400 / (9.80665 tan 35 deg) = 58.2522 m
   params.overshoot = S(10);
   // A convex pentagon, clockwise in (north, east) axes.

@@ -359,7 +359,7 @@ TEST_CASE("ArduPilot#12457: the wind estimate on 2 km straight legs stays bounde
       SurveyParams<double> sp;
       sp.line_spacing = 80;
       sp.line_heading = 0;
-      sp.airspeed = 20;
+      sp.ground_speed = 20;
       sp.bank_limit = deg_to_rad(25.0);
       sp.overshoot = 0;
       REQUIRE(plan_survey_rectangle<double, loop::kMaxSegments>(Vector2<double>(0, 0), 2000, 160, sp, sc.mission) ==

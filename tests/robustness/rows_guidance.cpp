@@ -224,7 +224,7 @@ RowResult plan_survey_row() {
       .observe([](const T& t) { return plan_state(t.plan); })
       .nonfinite({[](A& a, double v) { a.v[2](1) = S(v); }, [](A& a, double v) { a.params.line_spacing = S(v); }})
       // The planner's airspeed sets the turn radius: 200 m/s plans (wide turns) or runs out of room.
-      .airspeed([](A& a, double v) { a.params.airspeed = S(v); }, reject, reject, accept)
+      .airspeed([](A& a, double v) { a.params.ground_speed = S(v); }, reject, reject, accept)
       .bad(c_samewp, [](A& a) {
         a.n = 3;
         a.v[1] = a.v[0];  // a triangle with two coinciding vertices: no area
@@ -252,7 +252,7 @@ RowResult plan_survey_rectangle_row() {
       .observe([](const T& t) { return plan_state(t.plan); })
       .nonfinite({[](A& a, double v) { a.corner(0) = S(v); }, [](A& a, double v) { a.length = S(v); },
                   [](A& a, double v) { a.width = S(v); }, [](A& a, double v) { a.params.line_heading = S(v); }})
-      .airspeed([](A& a, double v) { a.params.airspeed = S(v); }, reject, reject, accept)
+      .airspeed([](A& a, double v) { a.params.ground_speed = S(v); }, reject, reject, accept)
       .bad(c_samewp, [](A& a) { a.length = S(0); })
       .bad(c_params, [](A& a) { a.params.line_spacing = S(-50); })
       .run();

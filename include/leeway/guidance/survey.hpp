@@ -1,7 +1,8 @@
 // Survey ("lawnmower") planner: parallel lines at a spacing and heading across a convex polygon
 // or rectangle, centred so no point is farther than spacing/2 from a line, flown alternately and
-// joined by turn-arounds never tighter than R_min = V^2 / (g tan bank): quarter-straight-quarter
-// for d >= 2 R_min, else a "bulb" turn (away by acos(d/2R), back by pi + acos(d/2R)).
+// joined by turn-arounds never tighter than R_min = V^2 / (g tan bank), V the highest ground
+// speed: quarter-straight-quarter for d >= 2 R_min, else a "bulb" turn (away by acos(d/2R),
+// back by pi + acos(d/2R)).
 // Output: line and arc segments, continuous in position and tangent.
 #pragma once
 
@@ -38,14 +39,17 @@ template <class Scalar>
 struct SurveyParams {
   Scalar line_spacing{50};  ///< distance between adjacent lines [m], > 0
   Scalar line_heading{0};   ///< direction of the first line [rad], from north clockwise
-  Scalar airspeed{18};      ///< airspeed for the turn radius [m/s], > 0 (use the ground speed bound in wind)
+  /// Highest ground speed expected in the turns [m/s], > 0: the turn radius is
+  /// ground_speed^2 / (g tan bank_limit). In wind use the airspeed plus the wind speed (the
+  /// downwind ground speed), not the airspeed, or the turns are too tight to fly downwind.
+  Scalar ground_speed{18};
   /// Bank for the turn radius [rad]; 30 deg leaves margin below a 45-50 deg roll limit for wind.
   Scalar bank_limit{Scalar(0.523598776f)};
   Scalar overshoot{0};      ///< extension of every line beyond the boundary [m], >= 0
   /// True for finite values in range (bank in (0, 89 deg]).
   bool valid() const noexcept {
-    return all_finite(line_spacing, line_heading, airspeed, bank_limit, overshoot) && line_spacing > Scalar(0) &&
-           airspeed > Scalar(0) && bank_limit > Scalar(0) && bank_limit <= deg_to_rad(Scalar(89)) &&
+    return all_finite(line_spacing, line_heading, ground_speed, bank_limit, overshoot) && line_spacing > Scalar(0) &&
+           ground_speed > Scalar(0) && bank_limit > Scalar(0) && bank_limit <= deg_to_rad(Scalar(89)) &&
            overshoot >= Scalar(0);
   }
 };
@@ -119,7 +123,7 @@ template <class Scalar, int MaxSegments>
   if (sense == 0 || !(std::abs(area2) > Scalar(1e-6f))) return Status::degenerate_geometry;
 
   Scalar radius;
-  const Status sr = min_turn_radius(params.airspeed, params.bank_limit, radius);
+  const Status sr = min_turn_radius(params.ground_speed, params.bank_limit, radius);
   if (sr != Status::ok) return sr;
   const V ux(fast_cos(params.line_heading), fast_sin(params.line_heading));
   const V uy(-ux(1), ux(0));  // right of the line heading
