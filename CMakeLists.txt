@@ -1,7 +1,22 @@
 cmake_minimum_required(VERSION 3.21)
 
+# The version has one source, include/leeway/version.hpp; its string must agree with the numbers.
+file(STRINGS "${CMAKE_CURRENT_LIST_DIR}/include/leeway/version.hpp" leeway_version_lines
+  REGEX "^#define LEEWAY_VERSION_(MAJOR|MINOR|PATCH|STRING) ")
+foreach(part MAJOR MINOR PATCH)
+  if(NOT leeway_version_lines MATCHES "#define LEEWAY_VERSION_${part} ([0-9]+)")
+    message(FATAL_ERROR "include/leeway/version.hpp: no LEEWAY_VERSION_${part}")
+  endif()
+  set(leeway_version_${part} ${CMAKE_MATCH_1})
+endforeach()
+set(leeway_version "${leeway_version_MAJOR}.${leeway_version_MINOR}.${leeway_version_PATCH}")
+string(FIND "${leeway_version_lines}" "#define LEEWAY_VERSION_STRING \"${leeway_version}\"" leeway_version_at)
+if(leeway_version_at EQUAL -1)
+  message(FATAL_ERROR "include/leeway/version.hpp: LEEWAY_VERSION_STRING is not \"${leeway_version}\"")
+endif()
+
 project(leeway
-  VERSION 0.1.0
+  VERSION ${leeway_version}
   DESCRIPTION "Header-only C++17 building blocks for flying a fixed-wing UAV along a route in wind"
   HOMEPAGE_URL "https://github.com/leeway-gnc/leeway"
   LANGUAGES CXX)
