@@ -1,6 +1,6 @@
-# Size budget of issue #3, checked on every build of the Cortex-M4F target: the code reachable
-# from ROOT in ELF (the 10 Hz step of the issue's list of blocks: triangle, WindEkf, tracker,
-# NPFG, altitude and airspeed holds, libm included) must stay within BUDGET bytes (16 KB).
+# Size budget of the embedded block set, checked on every build of the Cortex-M4F target: the
+# code reachable from ROOT in ELF (the 10 Hz step of the embedded block set: triangle, WindEkf,
+# tracker, NPFG, altitude and airspeed holds, libm included) must stay within BUDGET bytes (16 KB).
 # Needs ELF, ROOT, BUDGET, SIZE, NM, OBJDUMP.
 cmake_policy(SET CMP0057 NEW)
 include(${CMAKE_CURRENT_LIST_DIR}/LeewayReachable.cmake)

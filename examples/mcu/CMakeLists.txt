@@ -40,7 +40,7 @@ function(leeway_mcu_executable name)
     "-Wl${leeway_mcu_wrap}")
   set_target_properties(${name} PROPERTIES LINK_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/mps2_an386.ld")
   # Link-time optimization: the compiler sees the whole program (the library's templates, the
-  # board support) and inlines and drops across it; on the issue's list of blocks it saves about
+  # board support) and inlines and drops across it; on the embedded block set it saves about
   # 1.5 KB of text. -fstack-usage then reports at link time (<elf>.ltrans0.ltrans.su).
   target_compile_options(${name} PRIVATE -flto)
   target_link_options(${name} PRIVATE -flto -fstack-usage)
@@ -60,7 +60,7 @@ leeway_mcu_executable(leeway_step_setup step_only.cpp)
 target_compile_definitions(leeway_step_setup PRIVATE LEEWAY_STEP_SETUP_ONLY)
 leeway_mcu_executable(leeway_baseline baseline.cpp)
 # One ELF per block of the step (block_size.cpp, LEEWAY_BLOCK = index + 1), for the per-block rows.
-set(leeway_mcu_blocks triangle wind_ekf tracker gnss_only position_filter npfg holds issue_list)
+set(leeway_mcu_blocks triangle wind_ekf tracker gnss_only position_filter npfg holds embedded_set)
 set(leeway_mcu_block_elfs "")
 list(LENGTH leeway_mcu_blocks leeway_mcu_block_count)
 math(EXPR leeway_mcu_block_last "${leeway_mcu_block_count} - 1")
@@ -79,20 +79,20 @@ if(NOT LEEWAY_QEMU OR NOT LEEWAY_TIMEOUT)
 endif()
 foreach(prog leeway_selftest leeway_firmware leeway_step_only leeway_step_setup leeway_block_wind_ekf leeway_block_tracker
              leeway_block_gnss_only leeway_block_position_filter leeway_block_npfg leeway_block_holds
-             leeway_block_triangle leeway_block_issue_list)
+             leeway_block_triangle leeway_block_embedded_set)
   add_test(NAME "mcu: ${prog} in qemu"
     COMMAND ${CMAKE_COMMAND} -DTIMEOUT=${LEEWAY_TIMEOUT} -DQEMU=${LEEWAY_QEMU} -DELF=$<TARGET_FILE:${prog}>
             -P ${PROJECT_SOURCE_DIR}/cmake/LeewayRunMcuTest.cmake)
   set_tests_properties("mcu: ${prog} in qemu" PROPERTIES LABELS mcu TIMEOUT 150)
 endforeach()
 
-# The size budget of issue #3: the issue's list of blocks (triangle, WindEkf, tracker, NPFG,
-# holds) in one 10 Hz step within 16 KB of text, libm included.
-add_test(NAME "mcu: the issue's list of blocks fits 16 KB of text"
-  COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:leeway_block_issue_list> -DROOT=leeway_block_step -DBUDGET=16384
+# The size budget: the embedded block set (triangle, WindEkf, tracker, NPFG, holds) in one
+# 10 Hz step within 16 KB of text, libm included.
+add_test(NAME "mcu: the embedded block set fits 16 KB of text"
+  COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:leeway_block_embedded_set> -DROOT=leeway_block_step -DBUDGET=16384
           -DSIZE=${CMAKE_SIZE} -DNM=${CMAKE_NM} -DOBJDUMP=${CMAKE_OBJDUMP}
           -P ${PROJECT_SOURCE_DIR}/cmake/LeewayMcuBudget.cmake)
-set_tests_properties("mcu: the issue's list of blocks fits 16 KB of text" PROPERTIES LABELS mcu)
+set_tests_properties("mcu: the embedded block set fits 16 KB of text" PROPERTIES LABELS mcu)
 
 # Size and stack table (markdown) of the firmware at this build's optimization level.
 add_custom_target(mcu_report
@@ -106,7 +106,7 @@ add_custom_target(mcu_report
     -P ${PROJECT_SOURCE_DIR}/cmake/LeewayMcuReport.cmake
   DEPENDS leeway_firmware leeway_selftest leeway_step_only leeway_step_setup leeway_baseline
           leeway_block_triangle leeway_block_wind_ekf leeway_block_tracker leeway_block_gnss_only
-          leeway_block_position_filter leeway_block_npfg leeway_block_holds leeway_block_issue_list
+          leeway_block_position_filter leeway_block_npfg leeway_block_holds leeway_block_embedded_set
   USES_TERMINAL
   VERBATIM)
 

@@ -21,7 +21,7 @@
 #include "synthetic_flight.hpp"
 
 #ifndef LEEWAY_BLOCK
-#error "define LEEWAY_BLOCK (1 triangle, 2 WindEkf, 3 tracker, 4 GNSS-only, 5 position filter, 6 NPFG, 7 holds, 8 the issue's list: 1, 2, 3, 6, 7 together)"
+#error "define LEEWAY_BLOCK (1 triangle, 2 WindEkf, 3 tracker, 4 GNSS-only, 5 position filter, 6 NPFG, 7 holds, 8 the embedded block set: 1, 2, 3, 6, 7 together)"
 #endif
 
 namespace {
@@ -145,10 +145,10 @@ struct HoldsBlock {
   }
 };
 
-// The issue's list together, as one program: triangle, WindEkf, tracker, NPFG and the holds,
+// The embedded block set together, as one program: triangle, WindEkf, tracker, NPFG and the holds,
 // each fed the same readings (no autopilot around them: no position filter, no mission).
-struct IssueListBlock {
-  static constexpr const char* name = "issue list: triangle, WindEkf, tracker, NPFG, holds";
+struct EmbeddedSetBlock {
+  static constexpr const char* name = "embedded block set: triangle, WindEkf, tracker, NPFG, holds";
   TriangleBlock triangle;
   WindEkfBlock ekf;
   TrackerBlock tracker;
@@ -182,7 +182,7 @@ using Block = NpfgBlock;
 #elif LEEWAY_BLOCK == 7
 using Block = HoldsBlock;
 #elif LEEWAY_BLOCK == 8
-using Block = IssueListBlock;
+using Block = EmbeddedSetBlock;
 #else
 #error "unknown LEEWAY_BLOCK"
 #endif

@@ -1,6 +1,6 @@
 // The complete 10 Hz step alone, for the size and stack table: an ELF whose loop calls only
 // the autopilot step on synthetic readings of a level orbit in a steady wind. The autopilot
-// compiles in exactly the blocks of the issue's list (AutopilotFeatures): wind sources
+// compiles in exactly the embedded block set (AutopilotFeatures): wind sources
 // triangle, WindEkf and the warm-started engineered SPSA tracker (which runs the WindEkf),
 // guidance NPFG; plus what the step always runs: the position filter, the roll stage and the
 // altitude hold. It flies the tracker_warm source with NPFG.
@@ -70,7 +70,7 @@ extern "C" int app_main() {
   mcu::write(selftest::format_float(buf, err));
   mcu::write("\n");
   // The orbit makes wind and air-data errors observable: the published wind within 0.5 m/s; and
-  // issue #3's stack budget, 1 KB for the whole call tree of the step.
+  // the stack budget, 1 KB for the whole call tree of the step.
   const bool pass = ok_steps > 1100 && err < 0.5f && used_max <= 1024u;
   mcu::write(pass ? "1 passed, 0 failed\n" : "0 passed, 1 failed\n");
   return pass ? 0 : 1;
