@@ -2,7 +2,8 @@
 // how well the wind estimated at time t predicts the GNSS ground velocity at t + H from the
 // airspeed and heading at t + H (horizontal air velocity = true airspeed x cos(pitch) along
 // yaw). The autopilot's own estimate, zero wind and low-passes of the raw triangle are the
-// references (issue 8); leeway's estimators are scored beside them.
+// references (measured independently on the ALFA files); leeway's estimators are scored
+// beside them.
 #pragma once
 
 #include <cmath>

@@ -4,7 +4,7 @@
 // 300 steps. Pass: the per-step averages lie inside their two-sided 95% bands on >= 88% of
 // the steps (95% expected; the steps are correlated through the shared past, so the count
 // varies more than a binomial(300, 0.95) would, whose 3-sigma low end is 91.2%: 88% is the
-// issue's criterion) and the averages over all steps and runs lie within 10% of Nx and Nz.
+// criterion set for these tests) and the averages over all steps and runs lie within 10% of Nx and Nz.
 // Scenarios: a 1-D constant-velocity target (position measured), and the wind-estimator shape
 // (wind N, wind E, airspeed scale k; z = k |v_ground - w|) on an aircraft orbiting at 18 m/s
 // with a 20 s period (30 deg bank), so that wind and scale are observable. EKF and UKF, float
@@ -216,7 +216,7 @@ void check_stats(const Stats& s, int nx, const char* what) {
 }  // namespace
 
 TEST_CASE("chi-square bands of the run averages", "[filter][consistency]") {
-  // The issue quotes [2.54, 3.50] for 3 states and [1.63, 2.41] for 2 measurements, N = 100.
+  // The chi-square tables give [2.54, 3.50] for 3 states and [1.63, 2.41] for 2 measurements, N = 100.
   CHECK(band(3).lo == Approx(2.54).margin(0.005));
   CHECK(band(3).hi == Approx(3.50).margin(0.005));
   CHECK(band(2).lo == Approx(1.63).margin(0.005));

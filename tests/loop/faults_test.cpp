@@ -1,4 +1,4 @@
-// Faults in closed loop (issue 15): every fault of examples/loop/faults.cpp on the gentle
+// Faults in closed loop: every fault of examples/loop/faults.cpp on the gentle
 // survey, NPFG, with the WindEkf (the baseline), the engineered tracker and the oracle wind,
 // seeds 1-4 (LEEWAY_LONG_TESTS=1: seeds 1-20, the seeds of docs/faults.md). Bounds from the
 // table of docs/faults.md (20 seeds; the CI seeds are its first four): deviations 1.25x the

@@ -1,4 +1,4 @@
-// The known field failures of issue 15 as regression scenarios, each reproducing the
+// Known field failures of PX4 and ArduPilot as regression scenarios, each reproducing the
 // conditions its thread reports and asserting what leeway does instead (component level where
 // the failure sits in one block, closed loop where it needs the aircraft):
 // - PX4-ECL#399: wind states initialized at zero because sideslip fusion started before

@@ -1,8 +1,8 @@
 // WindEkf and GnssWindEstimator on synthetic loiters at 18 m/s true airspeed (30 deg bank,
 // turn rate g tan(30 deg) / 18 = 0.315 rad/s, a 20 s orbit), 10 Hz, coordinated flight (zero
 // sideslip). The Pitot reads k V + noise (sd 0.3 m/s); GNSS velocity is exact. Statistical
-// cases run over the frozen seeds 1..10 and must pass on every seed; the bounds are the
-// issue's (scale 1%, wind 0.5 m/s by 30 s; 1 m/s after a 90 deg wind turn), not fitted.
+// cases run over the frozen seeds 1..10 and must pass on every seed; the bounds are fixed
+// targets (scale 1%, wind 0.5 m/s by 30 s; 1 m/s after a 90 deg wind turn), not fitted.
 #include <cmath>
 #include <cstdint>
 #include <limits>

@@ -93,7 +93,7 @@ TEMPLATE_TEST_CASE("WindEkf with vertical wind: the 4-state Jacobians match fini
   CHECK(b.measure(x0)(0) == b3.measure(x3)(0));
 }
 
-TEMPLATE_TEST_CASE("WindEkf with vertical wind: the issue's known answer: alpha 0.05 rad at 20 m/s in level flight gives -1.0 m/s",
+TEMPLATE_TEST_CASE("WindEkf with vertical wind: the known answer: alpha 0.05 rad at 20 m/s in level flight gives -1.0 m/s",
                    "[wind][wind_ekf]", float, double) {
   using S = TestType;
   // Level flight north, pitch 0, angle of attack +0.05 rad at 20 m/s true airspeed, no vertical
@@ -152,7 +152,7 @@ TEMPLATE_TEST_CASE("WindEkf with vertical wind: loiter with a vane and a 5% Pito
     worst_h = std::max(worst_h, eh);
     worst_k = std::max(worst_k, ek);
     INFO("seed " << seed << ": vertical " << ed << ", horizontal " << eh << ", scale " << ek);
-    // The 3-state filter's bounds (issue 7: scale 1%, wind 0.5 m/s by 30 s) hold with the
+    // The 3-state filter's bounds (scale 1%, wind 0.5 m/s by 30 s) hold with the
     // fourth state; the vertical wind within 0.2 m/s: the vane's 0.01 rad at 18 m/s is 0.18 m/s
     // per reading, averaged over 300 readings.
     CHECK(ed < 0.2);

@@ -15,7 +15,7 @@
 // eps_t is read before u_t acts, so E[Delta_t eps_t] = 0: the estimates random-walk with no
 // drift toward the wind. We implement it exactly so that the benchmark can show this.
 //
-// Engineered form (family 2 of issue 13): the perturbation is in the estimate, not in the
+// Engineered form (SPSA on the model mismatch): the perturbation is in the estimate, not in the
 // control, so it disturbs nothing. Parameters x = (wind north, wind east, airspeed scale k,
 // heading bias delta) with an airspeed sensor, or (wind north, wind east, airspeed V, heading
 // bias delta) without one. Loss over a window of recent GNSS samples (one every sample_period):
@@ -52,7 +52,7 @@ namespace leeway {
 /// Which tracker runs.
 enum class TrackerForm : std::uint8_t {
   paper,       ///< section 4.3.2 exactly as printed
-  engineered,  ///< SPSA on the measured model mismatch (family 2)
+  engineered,  ///< SPSA on the measured model mismatch
 };
 
 /// What the tracker reads each 10 Hz step (the PX4 topics of the paper's module).

@@ -125,7 +125,7 @@ class WindEkf {
     Scalar wind_noise_density{Scalar(0.01f)};   ///< wind random walk [m^2/s^3] (ASPD_WIND_NSD 0.1^2)
     Scalar scale_noise_density{Scalar(1e-8f)};  ///< scale random walk [1/s] (ASPD_SCALE_NSD 1e-4^2)
     Scalar airspeed_variance{Scalar(1.96f)};    ///< [m^2/s^2] (ASPD_TAS_NOISE 1.4 m/s)
-    Scalar sideslip_variance{Scalar(0.0225f)};  ///< [rad^2] (0.15 rad, as the issue quotes v1.14)
+    Scalar sideslip_variance{Scalar(0.0225f)};  ///< [rad^2] (0.15 rad, chosen; PX4 v1.14's ASPD_BETA_NOISE is 0.3 rad)
     Scalar airspeed_gate{Scalar(3)};            ///< [sigma] (ASPD_TAS_GATE)
     Scalar sideslip_gate{Scalar(1)};            ///< [sigma] (ASPD_BETA_GATE)
     Scalar wind_variance_max{Scalar(25)};       ///< cap [m^2/s^2] (PX4 wind estimator)
