@@ -1,5 +1,5 @@
 // Regression tests for the defects the bad-input table found and that were fixed in the
-// headers (issue 15): each states the input, the status now returned, and that nothing changed.
+// headers: each states the input, the status now returned, and that nothing changed.
 #include <cstring>
 #include <limits>
 

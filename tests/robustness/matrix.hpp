@@ -1,4 +1,4 @@
-// The bad-input matrix of issue 15: every public entry point that takes measurements or
+// The bad-input matrix: every public entry point that takes measurements or
 // parameters, fed each input class that applies to it (NaN, +-Inf, airspeeds, time steps, a
 // GNSS jump, a zero quaternion, coinciding waypoints, no legs, invalid parameters). For each
 // (entry point, input) a Row records the Status, checks that a rejection left the object bit
@@ -26,7 +26,7 @@ namespace rb {
 
 using leeway::Status;
 
-/// The input classes of issue 15, in table column order.
+/// The input classes of the matrix, in table column order.
 enum Col : int {
   c_nan,
   c_pinf,
