@@ -3,8 +3,16 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-# Catch2 main, the no-allocation guard and the throwing eigen_assert, built once.
-add_library(leeway_test_support STATIC support/catch_main.cpp support/no_alloc.cpp)
+# Third-party data the tests read (ALFA flights, PX4 reference outputs, ULog samples; never in
+# the repository, docs/data.md): this folder, or the environment variable LEEWAY_DATA_DIR at
+# test time. A test whose data set is absent is reported as skipped (CI=true: failed).
+set(LEEWAY_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+  "folder holding the third-party data sets alfa/, px4/ and ulog/ (overridden by the environment variable LEEWAY_DATA_DIR)")
+
+# Catch2 main, the no-allocation guard, the data setting and the throwing eigen_assert, built once.
+add_library(leeway_test_support STATIC support/catch_main.cpp support/no_alloc.cpp support/test_data.cpp)
+set_source_files_properties(support/test_data.cpp PROPERTIES
+  COMPILE_DEFINITIONS "LEEWAY_DATA_DIR_DEFAULT=\"${LEEWAY_DATA_DIR}\"")
 target_include_directories(leeway_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(leeway_test_support PUBLIC leeway::dev Catch2::Catch2)
 # Catch2's own main (std::regex inlined from libstdc++) trips GCC 12's -Wmaybe-uninitialized
@@ -24,10 +32,9 @@ foreach(layer IN LISTS leeway_layers)
     add_executable(${target} ${layer_sources})
     target_link_libraries(${target} PRIVATE leeway_test_support)
     if(TARGET leeway_loop AND layer STREQUAL "loop")
-      # The loop tests read the real flights beside the checkout and write only into the build tree.
+      # The loop tests read the real flights (LEEWAY_DATA_DIR) and write only into the build tree.
       target_link_libraries(${target} PRIVATE leeway_loop)
       target_compile_definitions(${target} PRIVATE
-        LEEWAY_ALFA_DIR="${PROJECT_SOURCE_DIR}/../shared/data/alfa"
         LEEWAY_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}/loop_out"
         LEEWAY_REPLAY_FLIGHT="$<TARGET_FILE:replay_flight>")
       add_dependencies(${target} replay_flight)
@@ -40,7 +47,7 @@ foreach(layer IN LISTS leeway_layers)
     endif()
     catch_discover_tests(${target}
       TEST_PREFIX "${layer}:"
-      PROPERTIES LABELS "${layer}"
+      PROPERTIES LABELS "${layer}" SKIP_REGULAR_EXPRESSION "LEEWAY_SKIP:"
       DISCOVERY_MODE PRE_TEST)
   endif()
 endforeach()

@@ -1,5 +1,5 @@
 // The replay of real flights: the truth-free score reproduces the reference figures measured
-// independently on these files (issue 8), the px4 mapping reads what ulog2csv writes, and bad
+// independently on these files, the px4 mapping reads what ulog2csv writes, and bad
 // input gives a one-line error with exit code 2.
 #include <cmath>
 #include <cstdio>
@@ -11,6 +11,8 @@
 #include <sys/wait.h>
 
 #include <catch2/catch.hpp>
+
+#include "support/test_data.hpp"
 
 #include "csv.hpp"
 #include "flight_log.hpp"
@@ -24,7 +26,7 @@ const char* kFiles[4] = {"alfa_carbonZ_2018-07-18-15-53-31_1_engine_failure.csv"
                          "alfa_carbonZ_2018-07-18-16-37-39_1_no_failure.csv",
                          "alfa_carbonZ_2018-07-30-16-29-45_engine_failure_with_emr_traj.csv",
                          "alfa_carbonZ_2018-07-30-16-39-00_3_no_failure.csv"};
-std::string alfa(const char* name) { return std::string(LEEWAY_ALFA_DIR) + "/" + name; }
+std::string alfa(const std::string& dir, const char* name) { return dir + "/" + name; }
 std::string out_dir(const std::string& sub) {
   const std::string d = std::string(LEEWAY_TEST_OUT) + "/" + sub;
   std::filesystem::create_directories(d);
@@ -37,7 +39,8 @@ int run(const std::string& cmd) {
 }  // namespace
 
 TEST_CASE("the score reproduces the reference figures of the four ALFA flights with airspeed", "[replay]") {
-  // Reference table of issue 8 (two decimals), in file order 15-53-31_1, 16-37-39_1, 16-29-45,
+  LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
+  // The independently measured reference table (two decimals), in file order 15-53-31_1, 16-37-39_1, 16-29-45,
   // 16-39-00_3; {H = 1 s, H = 10 s}. A difference above 0.005 means the metric differs.
   const std::map<std::string, std::array<std::array<double, 2>, 4>> ref = {
       {"autopilot", {{{2.75, 2.83}, {2.29, 1.94}, {1.94, 2.13}, {2.55, 2.97}}}},
@@ -47,7 +50,7 @@ TEST_CASE("the score reproduces the reference figures of the four ALFA flights w
       {"zero", {{{2.40, 2.39}, {3.30, 3.27}, {3.34, 3.38}, {3.18, 3.22}}}},
   };
   for (int k = 0; k < 4; ++k) {
-    const FlightLog f = load_alfa(alfa(kFiles[k]));
+    const FlightLog f = load_alfa(alfa(alfa_dir, kFiles[k]));
     REQUIRE(f.has_airspeed);
     for (const auto& w : all_estimators(f)) {
       const auto it = ref.find(w.key);
@@ -57,14 +60,15 @@ TEST_CASE("the score reproduces the reference figures of the four ALFA flights w
       CHECK(prediction_score(f, w, 10.0).rms == Approx(it->second[static_cast<std::size_t>(k)][1]).margin(0.0051));
     }
   }
-  // 16-37-39_1 has 145 usable pairs at H = 1 s (issue 8) and 100 at H = 10 s: too few to
+  // 16-37-39_1 has 145 usable pairs at H = 1 s and 100 at H = 10 s: too few to
   // assert anything on.
-  const FlightLog short_flight = load_alfa(alfa(kFiles[1]));
+  const FlightLog short_flight = load_alfa(alfa(alfa_dir, kFiles[1]));
   CHECK(prediction_score(short_flight, zero_wind(short_flight), 1.0).pairs == 145u);
   CHECK(prediction_score(short_flight, zero_wind(short_flight), 10.0).pairs == 100u);
 }
 
 TEST_CASE("the WindEkf beats the autopilot and both low-passes at H = 10 s", "[replay]") {
+  LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
   // leeway's WindEkf with PX4's defaults, no per-file tuning. Measured at H = 10 s on the three
   // files long enough to judge (15-53-31_1, 16-29-45, 16-39-00_3): 2.00, 1.76, 2.45 m/s against
   // the best reference 2.07, 1.80, 2.83 (the 10 s / 30 s low-passes and the autopilot). The
@@ -73,7 +77,7 @@ TEST_CASE("the WindEkf beats the autopilot and both low-passes at H = 10 s", "[r
   const int files[3] = {0, 2, 3};
   const double measured[3] = {2.00, 1.76, 2.45};
   for (int i = 0; i < 3; ++i) {
-    const FlightLog f = load_alfa(alfa(kFiles[files[i]]));
+    const FlightLog f = load_alfa(alfa(alfa_dir, kFiles[files[i]]));
     const double ekf = prediction_score(f, wind_ekf(f), 10.0).rms;
     INFO(kFiles[files[i]] << ": WindEkf " << ekf);
     CHECK(ekf == Approx(measured[i]).margin(0.02));
@@ -85,6 +89,7 @@ TEST_CASE("the WindEkf beats the autopilot and both low-passes at H = 10 s", "[r
 }
 
 TEST_CASE("without airspeed, the GNSS-only mode beats zero wind at H = 10 s", "[replay]") {
+  LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
   // The two public files without an airspeed sensor. Measured at H = 10 s: 3.38 and 2.32 m/s
   // against zero wind 3.48 and 3.24 m/s (zero wind predicts with the mean ground speed as
   // airspeed; GNSS-only with its own airspeed estimate).
@@ -92,7 +97,7 @@ TEST_CASE("without airspeed, the GNSS-only mode beats zero wind at H = 10 s", "[
                           "alfa_carbonZ_2018-10-05-15-52-12_1_no_failure.csv"};
   const double measured[2] = {3.38, 2.32};
   for (int i = 0; i < 2; ++i) {
-    const FlightLog f = load_alfa(alfa(files[i]));
+    const FlightLog f = load_alfa(alfa(alfa_dir, files[i]));
     REQUIRE_FALSE(f.has_airspeed);
     const double g = prediction_score(f, gnss_only(f), 10.0).rms;
     INFO(files[i] << ": GNSS-only " << g);
@@ -102,13 +107,15 @@ TEST_CASE("without airspeed, the GNSS-only mode beats zero wind at H = 10 s", "[
 }
 
 TEST_CASE("files without an airspeed sensor are recognized", "[replay]") {
-  const FlightLog f = load_alfa(alfa("alfa_carbonZ_2018-10-05-15-52-12_1_no_failure.csv"));
+  LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
+  const FlightLog f = load_alfa(alfa(alfa_dir, "alfa_carbonZ_2018-10-05-15-52-12_1_no_failure.csv"));
   CHECK_FALSE(f.has_airspeed);
   const auto tracks = all_estimators(f);
   for (const auto& w : tracks) CHECK(w.key != "triangle");  // no triangle without airspeed
 }
 
 TEST_CASE("CSV errors name the file, the column or the value", "[replay]") {
+  LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
   const std::string d = out_dir("csv_errors");
   CHECK_THROWS_WITH(CsvTable::read(d + "/nothere.csv"), Catch::Contains("nothere.csv") && Catch::Contains("cannot open"));
   {
@@ -128,9 +135,10 @@ TEST_CASE("CSV errors name the file, the column or the value", "[replay]") {
 }
 
 TEST_CASE("the px4 mapping reads ulog2csv topic files like the alfa mapping", "[replay]") {
+  LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
   // Write one ALFA flight as the per-topic CSVs of ulog2csv (timestamps in microseconds,
   // attitude as a quaternion), read it back with the px4 mapping, and compare the scores.
-  const FlightLog a = load_alfa(alfa(kFiles[3]));
+  const FlightLog a = load_alfa(alfa(alfa_dir, kFiles[3]));
   const std::string d = out_dir("px4");
   const std::string prefix = d + "/flight";
   std::ofstream att(prefix + "_vehicle_attitude_0.csv"), pos(prefix + "_vehicle_local_position_0.csv"),
@@ -175,23 +183,25 @@ TEST_CASE("the px4 mapping reads ulog2csv topic files like the alfa mapping", "[
 }
 
 TEST_CASE("replay_flight: outputs in DIR, exit code 2 on bad input", "[replay]") {
+  LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
   const std::string tool = LEEWAY_REPLAY_FLIGHT;
   const std::string d = out_dir("tool");
-  REQUIRE(run(tool + " " + alfa(kFiles[3]) + " --out " + d) == 0);
+  REQUIRE(run(tool + " " + alfa(alfa_dir, kFiles[3]) + " --out " + d) == 0);
   const std::string stem = std::filesystem::path(kFiles[3]).stem().string();
   CHECK(std::filesystem::file_size(d + "/" + stem + "_estimates.csv") > 10000u);
   CHECK(std::filesystem::file_size(d + "/" + stem + "_wind.svg") > 1000u);
   CHECK(run(tool + " " + d + "/nothere.csv --out " + d) == 2);
-  CHECK(run(tool + " " + alfa(kFiles[3]) + " --out " + d + " --mapping nonsense") == 2);
-  CHECK(run(tool + " " + alfa(kFiles[3])) == 2);  // --out is required
-  CHECK(run(tool + " " + alfa("README.md") + " --out " + d) == 2);
+  CHECK(run(tool + " " + alfa(alfa_dir, kFiles[3]) + " --out " + d + " --mapping nonsense") == 2);
+  CHECK(run(tool + " " + alfa(alfa_dir, kFiles[3])) == 2);  // --out is required
+  CHECK(run(tool + " " + alfa(alfa_dir, "README.md") + " --out " + d) == 2);
 }
 
 TEST_CASE("the replay's 3-D triangle is the reference triangle horizontally and gives the vertical wind", "[replay]") {
+  LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
   // With angle of attack and sideslip 0 and no lever arm, T_el (V, 0, 0) = V (cos th cos psi,
-  // cos th sin psi, -sin th): the issue's horizontal air velocity (TAS cos(pitch) along yaw) and
+  // cos th sin psi, -sin th): the reference's horizontal air velocity (TAS cos(pitch) along yaw) and
   // a vertical wind v_d + V sin(pitch), whatever the roll.
-  const FlightLog f = load_alfa(alfa(kFiles[0]));
+  const FlightLog f = load_alfa(alfa(alfa_dir, kFiles[0]));
   const WindTrack w = raw_triangle(f);
   REQUIRE(w.d.size() == f.size());
   for (std::size_t i = 0; i < f.size(); ++i) {
