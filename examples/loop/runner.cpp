@@ -98,12 +98,11 @@ RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log
   std::vector<double> xt_true, xt_own, alt_err, wind_err;
   RunResult r;
   int last_segment = 0;
-  bool gnss_fresh = true;
   double since_switch = 0;
   const auto steps = static_cast<long>(sc.duration / ap_dt);
   for (long k = 0; k < steps; ++k) {
     // Autopilot step on the current readings.
-    const auto& rd = plant.readings();
+    const auto rd = plant.take_readings();  // fresh: arrived since the last step
     const auto& truth = plant.truth();
     LoopAutopilot::Readings in;
     in.attitude = rd.attitude.attitude;
@@ -112,8 +111,9 @@ RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log
     in.gnss_position = rd.gnss.position;
     in.gnss_velocity = rd.gnss.velocity;
     in.gnss_valid = rd.gnss.valid;
-    in.gnss_fresh = gnss_fresh;
-    in.gnss_age = std::max(0.0, plant.time() - sim::to_seconds<double>(rd.gnss.time_of_validity));
+    in.gnss_fresh = rd.gnss.fresh;
+    in.time_us = plant.time_us();
+    in.gnss_time_of_validity_us = rd.gnss.time_of_validity;
     in.airspeed = sc.has_pitot ? rd.airspeed.true_airspeed : 0.0;
     in.airspeed_valid = sc.has_pitot && rd.airspeed.valid;
     in.baro_altitude = rd.baro.altitude;
@@ -129,7 +129,6 @@ RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log
       ++r.autopilot_rejections;
     }
     // Plant steps until the next autopilot step.
-    gnss_fresh = false;
     for (int i = 0; i < substeps; ++i) {
       const Vector3<double> p0 = plant.truth().position;
       if (plant.step(cmd, plant_dt) != Status::ok) {
@@ -137,7 +136,6 @@ RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log
         break;
       }
       r.distance += (plant.truth().position - p0).head<2>().norm();
-      gnss_fresh = gnss_fresh || plant.readings().gnss.fresh;
     }
     r.time = static_cast<double>(k + 1) * ap_dt;
     if (st != Status::ok) continue;

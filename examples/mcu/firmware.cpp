@@ -120,9 +120,8 @@ extern "C" int app_main() {
   int rejected = 0, samples = 0;
   S sum_dev = S(0), sum_wind = S(0);
   std::uintptr_t step_stack = 0;  // deepest stack use of leeway_step_10hz alone
-  bool fresh = true;
   for (int k = 0; k < 3000 && !out.finished; ++k) {  // at most 300 s
-    const auto& r = g_plant.readings();
+    const auto r = g_plant.take_readings();  // fresh: arrived since the last step
     AutopilotReadings<S> in;
     in.attitude = r.attitude.attitude;
     in.body_rates = r.attitude.body_rates;
@@ -130,8 +129,9 @@ extern "C" int app_main() {
     in.gnss_position = r.gnss.position;
     in.gnss_velocity = r.gnss.velocity;
     in.gnss_valid = r.gnss.valid;
-    in.gnss_fresh = fresh;
-    in.gnss_age = g_plant.time() - sim::to_seconds<S>(r.gnss.time_of_validity);
+    in.gnss_fresh = r.gnss.fresh;
+    in.time_us = g_plant.time_us();
+    in.gnss_time_of_validity_us = r.gnss.time_of_validity;
     in.airspeed = r.airspeed.true_airspeed;
     in.airspeed_valid = r.airspeed.valid;
     in.baro_altitude = r.baro.altitude;
@@ -150,10 +150,8 @@ extern "C" int app_main() {
     } else if (st != Status::not_initialized) {
       ++rejected;
     }
-    fresh = false;
     for (int i = 0; i < 5; ++i) {
       if (leeway_step_plant(cmd) != Status::ok) ++rejected;
-      fresh = fresh || g_plant.readings().gnss.fresh;
     }
     if (st == Status::ok && out.imaging && out.time_in_segment > S(10)) {
       const SurveySegment<S>& seg = g_plan.segments[out.segment];

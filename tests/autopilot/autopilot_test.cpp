@@ -120,10 +120,13 @@ TEMPLATE_TEST_CASE("autopilot step: readings outside the physical range are reje
   bad.airspeed = S(400);
   CHECK(ap.step(bad, S(0.1), out) == Status::rejected_out_of_range);
   bad = in;
-  bad.gnss_age = S(-1);
+  bad.time_us = 5000000;
+  bad.gnss_time_of_validity_us = 5000001;  // a fix from the future
+  CHECK(ap.step(bad, S(0.1), out) == Status::rejected_out_of_range);
+  bad.gnss_time_of_validity_us = 5000000 - 10000001;  // older than 10 s
   CHECK(ap.step(bad, S(0.1), out) == Status::rejected_out_of_range);
   bad.gnss_fresh = false;  // the age of a fix that is not fused does not matter (outages)
-  bad.gnss_age = S(30);
+  bad.gnss_time_of_validity_us = -30000000;
   CHECK(out.position == before.position);
   CHECK(ap.step(bad, S(0.1), out) == Status::ok);
   CHECK(ap.step(in, S(0.1), out) == Status::ok);

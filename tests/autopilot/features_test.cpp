@@ -121,11 +121,10 @@ TEMPLATE_TEST_CASE("autopilot features: an unselected law or source is rejected 
   using Reduced = Autopilot<S, 16, StepFeatures>;
   Reduced ap;
   typename Reduced::Params p;
-  // Defaults: the first compiled-in law (no vector field), the triangle; valid and accepted.
+  // Defaults: the recommended pair, NPFG and tracker_warm, both compiled in; valid and accepted.
   CHECK(p.guidance == GuidanceLaw::npfg);
-  CHECK(p.wind_source == WindSource::triangle);
+  CHECK(p.wind_source == WindSource::tracker_warm);
   CHECK(p.valid());
-  p.wind_source = WindSource::tracker_warm;
   p.cruise_airspeed = S(18);
   REQUIRE(ap.set_params(p) == Status::ok);
   for (GuidanceLaw law : {GuidanceLaw::l1, GuidanceLaw::vector_field}) {
@@ -159,9 +158,9 @@ TEMPLATE_TEST_CASE("autopilot features: an unselected law or source is rejected 
   typename Autopilot<S, 16>::Params full{};
   full.l1.period = S(-1);
   CHECK_FALSE(full.valid());
-  // The full autopilot keeps its defaults (vector field, triangle).
-  CHECK(full.guidance == GuidanceLaw::vector_field);
-  CHECK(typename Autopilot<S, 16>::Params{}.wind_source == WindSource::triangle);
+  // The full autopilot defaults to the recommended pair too (NPFG, tracker_warm).
+  CHECK(full.guidance == GuidanceLaw::npfg);
+  CHECK(typename Autopilot<S, 16>::Params{}.wind_source == WindSource::tracker_warm);
   // A reduced autopilot is smaller: no tracker, GNSS-only estimator, L1 or vector field stored.
   CHECK(sizeof(Autopilot<S, 16, AutopilotFeatures<WindSourceSet<WindSource::triangle>, GuidanceLawSet<GuidanceLaw::npfg>>>) <
         sizeof(Autopilot<S, 16>));

@@ -4,6 +4,9 @@
 // oracle wind) and time steps. Asserts: on ok every command and published value is finite; a
 // rejected step (non-finite reading, bad dt) leaves the position filter bit for bit; the
 // position filter's covariance stays finite, symmetric, with a non-negative diagonal.
+#include <cstdint>
+#include <limits>
+
 #include "fuzz_input.hpp"
 #include "leeway/autopilot/autopilot.hpp"
 
@@ -52,7 +55,11 @@ void run(leeway::fuzz::Input& in) {
         case 2: r.body_rates = in.matrix<Vector3<S>>(S(1)); break;
         case 3: r.gnss_position = in.matrix<Vector3<S>>(S(1000)); r.gnss_fresh = true; r.gnss_valid = in.range(0, 3) != 0; break;
         case 4: r.gnss_velocity = in.matrix<Vector3<S>>(S(30)); break;
-        case 5: r.gnss_age = in.scalar<S>(S(0.5)); r.gnss_fresh = in.boolean(); break;
+        case 5:  // fix ages from -0.8 s to 12 s, or clocks far apart (the difference overflows int64)
+          r.gnss_time_of_validity_us = in.range(0, 7) == 0 ? std::numeric_limits<std::int64_t>::min()
+                                                           : r.time_us - std::int64_t(in.range(-16, 239)) * 50000;
+          r.gnss_fresh = in.boolean();
+          break;
         case 6: r.airspeed = in.scalar<S>(S(30)); r.airspeed_valid = in.range(0, 3) != 0; break;
         case 7: r.baro_altitude = in.scalar<S>(S(200)); r.baro_valid = in.boolean(); break;
         case 8: r.oracle_wind = in.matrix<Vector3<S>>(S(20)); break;
@@ -60,6 +67,7 @@ void run(leeway::fuzz::Input& in) {
       }
     }
     const S dt = in.range(0, 3) != 0 ? S(0.1) : in.scalar<S>(S(0.5));
+    r.time_us += 100000;
     const auto& pf = ap.position_filter();
     const bool was_init = pf.initialized();
     const Vector2<S> pos = pf.position(), cor = pf.correction();

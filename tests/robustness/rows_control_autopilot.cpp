@@ -430,7 +430,8 @@ AutopilotReadings<S> ap_readings(int i) {
   r.gnss_velocity = Vector3<S>(S(17), S(1), S(0));
   r.gnss_valid = true;
   r.gnss_fresh = i % 2 == 0;
-  r.gnss_age = S(0.1);
+  r.time_us = std::int64_t(i) * 100000 + 100000;
+  r.gnss_time_of_validity_us = r.time_us - 100000;  // 0.1 s old
   r.airspeed = S(16) + S(0.01) * S(i % 7);  // not bit-identical: a frozen Pitot is a fault of its own
   r.airspeed_valid = true;
   r.baro_altitude = S(100);
@@ -529,7 +530,7 @@ RowResult ap_step_row(const char* entry) {
       .nonfinite({[](A& a, double v) { a.dt = S(v); }, set([](Rd& r, S v) { r.attitude.roll = v; }),
                   set([](Rd& r, S v) { r.attitude.yaw = v; }), set([](Rd& r, S v) { r.body_rates(2) = v; }),
                   set([](Rd& r, S v) { r.gnss_position(0) = v; }), set([](Rd& r, S v) { r.gnss_velocity(1) = v; }),
-                  set([](Rd& r, S v) { r.gnss_age = v; }), set([](Rd& r, S v) { r.airspeed = v; }),
+                  set([](Rd& r, S v) { r.airspeed = v; }),
                   set([](Rd& r, S v) { r.baro_altitude = v; }), set([](Rd& r, S v) { r.oracle_wind(0) = v; })})
       .airspeed([](A& a, double v) { a.in.airspeed = S(v); }, reject, accept, reject)
       .dt([](A& a, double v) { a.dt = S(v); }, accept, reject)

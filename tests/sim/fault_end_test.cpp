@@ -54,7 +54,7 @@ TEMPLATE_TEST_CASE("faults with an end time clear at it; without one they persis
       const TimeUs t = TimeUs(i) * 20000;
       const double ts = double(t) * 1e-6;
       REQUIRE_NO_ALLOCATION({ REQUIRE(sens.update(t, straight_at<S>(ts)) == Status::ok); });
-      const auto& r = sens.readings();
+      const auto r = sens.take();
       INFO("t " << ts << (clears ? " (clears)" : " (persists)"));
       const bool heading_on = ts >= 1 && (!clears || ts < 4);
       REQUIRE(double(r.attitude.attitude.yaw) == Approx(heading_on ? deg_to_rad(10.0) : 0.0).margin(1e-6));

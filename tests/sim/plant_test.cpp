@@ -96,6 +96,7 @@ TEMPLATE_TEST_CASE("plant truth: ground = air + wind; readings follow the truth"
   start.position = Vector3<S>(S(0), S(0), S(-120));
   start.heading = S(1);
   REQUIRE(plant.reset(start, 1u) == Status::ok);
+  (void)plant.take_readings();  // the samples of the reset: from here on, fresh = of this step
   const Vector3<S> w = p.wind.steady();
   for (int i = 0; i < 1000; ++i) {
     REQUIRE(plant.step(command_at<S>(i), S(0.02f)) == Status::ok);
@@ -103,7 +104,7 @@ TEMPLATE_TEST_CASE("plant truth: ground = air + wind; readings follow the truth"
     REQUIRE((x.wind - w).norm() < S(1e-5f));
     REQUIRE(((x.ground_velocity - x.air_velocity) - w).norm() < S(1e-5f));
     REQUIRE((plant.wind().total - w).norm() < S(1e-5f));
-    const auto& r = plant.readings();
+    const auto r = plant.take_readings();
     // Ideal sensors with no latency: the readings are the truth of this step when fresh.
     if (r.gnss.fresh) REQUIRE((r.gnss.velocity - x.ground_velocity).norm() < S(1e-5f));
     if (r.airspeed.fresh) REQUIRE(r.airspeed.true_airspeed == x.airspeed);

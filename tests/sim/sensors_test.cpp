@@ -53,7 +53,7 @@ TEMPLATE_TEST_CASE("each sensor reports at its own rate", "[sim][sensors]", floa
     for (int i = 0; i <= 500; ++i) {  // 10 s at 50 Hz, t = 0 included
       const TimeUs t = TimeUs(i) * 20000;
       ok &= sens.update(t, truth_at<S>(double(t) * 1e-6)) == Status::ok;
-      const auto& r = sens.readings();
+      const auto r = sens.take();  // fresh: arrived in this update
       n_gnss += r.gnss.fresh;
       n_pitot += r.airspeed.fresh;
       n_att += r.attitude.fresh;
@@ -82,7 +82,7 @@ TEMPLATE_TEST_CASE("GNSS latency: a fix shows the truth of its time of validity"
   for (int i = 0; i <= 1000; ++i) {
     const TimeUs t = TimeUs(i) * 20000;
     REQUIRE(sens.update(t, truth_at<S>(double(t) * 1e-6)) == Status::ok);
-    const auto& g = sens.readings().gnss;
+    const auto g = sens.take().gnss;
     if (i < 6) CHECK_FALSE(g.valid);  // the first fix (t = 0) arrives at 0.12 s
     if (!g.fresh) continue;
     ++fixes;
@@ -113,7 +113,7 @@ TEMPLATE_TEST_CASE("sensor noise and biases have the configured statistics", "[s
   const auto x = truth_at<S>(0);  // a fixed truth: the errors are the readings minus it
   for (int i = 0; i < 40000; ++i) {
     REQUIRE(sens.update(TimeUs(i) * 20000, x) == Status::ok);
-    const auto& r = sens.readings();
+    const auto r = sens.take();
     if (r.gnss.fresh) {
       gn.add(double(r.gnss.position(0) - x.position(0)));
       ge.add(double(r.gnss.position(1) - x.position(1)));
@@ -165,7 +165,7 @@ TEMPLATE_TEST_CASE("the GNSS position bias wanders as a Gauss-Markov process", "
   const int n = 100000;
   for (int i = 0; i < n; ++i) {
     REQUIRE(sens.update(TimeUs(i) * 200000, x) == Status::ok);
-    REQUIRE(sens.readings().gnss.fresh);
+    REQUIRE(sens.take().gnss.fresh);
     e.push_back(double(sens.readings().gnss.position(1) - x.position(1)));
     d.push_back(double(sens.readings().gnss.position(2) - x.position(2)));
   }
@@ -203,7 +203,7 @@ TEMPLATE_TEST_CASE("Pitot blockage: frozen, or drifting to zero, from its time",
       auto x = truth_at<S>(ts);
       x.airspeed = S(16 + 0.5 * ts);  // accelerating: a frozen reading cannot follow
       REQUIRE(sens.update(t, x) == Status::ok);
-      const auto& a = sens.readings().airspeed;
+      const auto a = sens.take().airspeed;
       if (!a.fresh) continue;
       double want = 1.05 * (16 + 0.5 * ts);
       if (ts >= 5) {
@@ -238,7 +238,7 @@ TEMPLATE_TEST_CASE("GNSS outage and position jump, heading-bias step", "[sim][se
     const TimeUs t = TimeUs(i) * 20000;
     const double ts = double(t) * 1e-6;
     REQUIRE(sens.update(t, truth_at<S>(ts)) == Status::ok);
-    const auto& r = sens.readings();
+    const auto r = sens.take();
     INFO("t " << ts);
     // Heading: bias 0 before 3 s, 10 deg from then on.
     REQUIRE(double(angle_diff(r.attitude.attitude.yaw, deg_to_rad(S(45)))) ==

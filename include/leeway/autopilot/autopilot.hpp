@@ -130,11 +130,13 @@ struct AutopilotFeatures {
   static constexpr bool tracker =
       has(WindSource::tracker_paper) || has(WindSource::tracker_engineered) || has(WindSource::tracker_warm);
   static constexpr bool gnss_only = has(WindSource::gnss_only);
-  /// The Params defaults: vector field and triangle when compiled in, else the first listed.
-  static constexpr GuidanceLaw default_guidance =
-      has(GuidanceLaw::vector_field) ? GuidanceLaw::vector_field : GuidanceLaws::first();
+  /// The Params defaults: the recommended configuration, NPFG with the warm-started engineered
+  /// SPSA tracker (of every guidance law and wind source but the oracle, the lowest mean true
+  /// deviation over the scenarios of docs/results.md), each when compiled in, else the first
+  /// one listed.
+  static constexpr GuidanceLaw default_guidance = has(GuidanceLaw::npfg) ? GuidanceLaw::npfg : GuidanceLaws::first();
   static constexpr WindSource default_wind_source =
-      has(WindSource::triangle) ? WindSource::triangle : WindSources::first();
+      has(WindSource::tracker_warm) ? WindSource::tracker_warm : WindSources::first();
 };
 
 namespace detail {
@@ -153,13 +155,32 @@ struct AutopilotReadings {
   Vector3<Scalar> gnss_position{Vector3<Scalar>::Zero()};  ///< vehicle_gps_position, local NED [m]
   Vector3<Scalar> gnss_velocity{Vector3<Scalar>::Zero()};  ///< NED [m/s]
   bool gnss_valid{false};  ///< a fix is available
-  bool gnss_fresh{false};  ///< a new fix arrived since the last step
-  Scalar gnss_age{0};      ///< time since the fix was valid (receiver latency + hold) [s], >= 0
+  /// A new fix arrived since the last step: set it from a latch the sensor side clears when the
+  /// step takes the fix (leeway::sim: Plant::take_readings(); PX4: the fix's timestamp changed),
+  /// not from a flag that lasts one sensor sample, or fixes between two steps are lost.
+  bool gnss_fresh{false};
+  /// Now [us], on the clock of gnss_time_of_validity_us (PX4: hrt_absolute_time(); leeway::sim:
+  /// Plant::time_us()). The step carries a fresh fix forward by gnss_age() to now.
+  std::int64_t time_us{0};
+  /// When the fix was true [us] (PX4: sensor_gps.timestamp_sample; leeway::sim:
+  /// GnssReading::time_of_validity). A fresh valid fix with an age outside [0, 10] s is
+  /// rejected_out_of_range by the step.
+  std::int64_t gnss_time_of_validity_us{0};
   Scalar airspeed{0};      ///< airspeed_validated, true airspeed [m/s]
   bool airspeed_valid{false};
   Scalar baro_altitude{0};  ///< altitude up [m]
   bool baro_valid{false};
   Vector3<Scalar> oracle_wind{Vector3<Scalar>::Zero()};  ///< true wind (WindSource::oracle only) [m/s]
+
+  /// The fix's age [s]: time_us - gnss_time_of_validity_us (receiver latency + the time it was
+  /// held); -1 when that is negative or above 10 s (an age the step rejects).
+  Scalar gnss_age() const noexcept {
+    // Unsigned difference: no overflow for any pair of clocks; integer seconds never reach
+    // the float conversion of a 64-bit value (libgcc's __aeabi_l2f on a Cortex-M4F).
+    if (gnss_time_of_validity_us > time_us) return Scalar(-1);
+    const std::uint64_t d = static_cast<std::uint64_t>(time_us) - static_cast<std::uint64_t>(gnss_time_of_validity_us);
+    return d <= 10000000u ? Scalar(static_cast<std::int32_t>(d)) * Scalar(1e-6f) : Scalar(-1);
+  }
 };
 
 /// What the autopilot commands and publishes each step.
@@ -228,8 +249,8 @@ class Autopilot {
   /// Parameters. The sub-parameters of a block Features does not compile in are neither used
   /// nor checked by valid().
   struct Params {
-    GuidanceLaw guidance{Features::default_guidance};    ///< vector_field when compiled in
-    WindSource wind_source{Features::default_wind_source};  ///< triangle when compiled in
+    GuidanceLaw guidance{Features::default_guidance};       ///< npfg when compiled in
+    WindSource wind_source{Features::default_wind_source};  ///< tracker_warm when compiled in
     Scalar cruise_airspeed{16};       ///< airspeed setpoint [m/s]
     Scalar altitude{100};             ///< mission altitude, up [m]
     Scalar triangle_time_constant{10};  ///< low-pass of the triangle wind source [s]
@@ -341,6 +362,11 @@ class Autopilot {
   /// One step of dt seconds. Rejects non-finite readings, a bad dt and a step before any
   /// mission, with nothing changed. Missing sensors are not errors: no GNSS dead-reckons,
   /// no airspeed flies the airspeed setpoint as airspeed.
+  ///
+  /// Returns not_initialized until the position filter has had its first valid fresh GNSS
+  /// fix: the first steps of every flight (GNSS latency) return it, with the wind estimate
+  /// updated but no command written to `out`. Not an error: keep flying the previous commands
+  /// (wings level at the cruise airspeed before the first fix) and call step again.
   [[nodiscard]] Status step(const Readings& in, Scalar dt, Output& out) noexcept {
     const Status checked = check_readings(in, dt);
     if (checked != Status::ok) return checked;
@@ -356,7 +382,7 @@ class Autopilot {
     if (!(dt > Scalar(0)) || dt > params_.max_dt) return Status::rejected_bad_dt;
     if (plan_.count <= 0) return Status::not_initialized;
     if (!all_finite(in.attitude.roll, in.attitude.pitch, in.attitude.yaw, in.body_rates, in.gnss_position,
-                    in.gnss_velocity, in.gnss_age, in.airspeed, in.baro_altitude, in.oracle_wind))
+                    in.gnss_velocity, in.airspeed, in.baro_altitude, in.oracle_wind))
       return Status::rejected_non_finite;
     // Physical range of the readings (found by fuzz_autopilot: extreme finite values overflowed
     // the published wind and position): positions within 1000 km of the origin, speeds and
@@ -365,7 +391,7 @@ class Autopilot {
     if (!(in.gnss_position.cwiseAbs().maxCoeff() <= max_pos && in.gnss_velocity.cwiseAbs().maxCoeff() <= max_speed &&
           std::abs(in.airspeed) <= max_speed && std::abs(in.baro_altitude) <= max_pos &&
           in.oracle_wind.cwiseAbs().maxCoeff() <= max_speed &&
-          (!(in.gnss_valid && in.gnss_fresh) || (in.gnss_age >= Scalar(0) && in.gnss_age <= Scalar(10))) &&
+          (!(in.gnss_valid && in.gnss_fresh) || in.gnss_age() >= Scalar(0)) &&
           in.body_rates.cwiseAbs().maxCoeff() <= Scalar(20)))
       return Status::rejected_out_of_range;
     // A reading flagged valid must be one an aircraft can show (a negative or a 200 m/s
@@ -431,10 +457,10 @@ class Autopilot {
     (void)position_.set_model_velocity(model_velocity);  // finite: readings and wind checked
     if (position_.initialized()) predict_position(dt);
     if (in.gnss_valid && in.gnss_fresh) {
-      // The fix describes where the aircraft was gnss_age ago: carry it forward to now with the
+      // The fix describes where the aircraft was gnss_age() ago: carry it forward to now with the
       // fix's own velocity (PX4's EKF2 fuses on a delayed horizon instead; at a few hundred ms
       // the two agree to centimetres on these paths).
-      const Scalar age = clamp(in.gnss_age, Scalar(0), Scalar(1));
+      const Scalar age = clamp(in.gnss_age(), Scalar(0), Scalar(1));
       const Vector2<Scalar> vg = in.gnss_velocity.template head<2>();
       out.position_status = position_.update_gnss(Vector2<Scalar>(in.gnss_position.template head<2>() + age * vg), vg);
       diag_.gnss = out.position_status;

@@ -80,8 +80,12 @@ class Plant {
   const AircraftState<Scalar>& truth() const noexcept { return aircraft_.state(); }
   /// The wind sampled for the last step.
   const WindSample<Scalar>& wind() const noexcept { return wind_.sample(); }
-  /// The sensor readings after the last step.
+  /// The sensor readings after the last step; `fresh` marks a sample that arrived since the
+  /// last take_readings() (or reset), however many steps ago.
   const SensorReadings<Scalar>& readings() const noexcept { return sensors_.readings(); }
+  /// The sensor readings, then clears their `fresh` flags (Sensors::take): call it once per
+  /// autopilot step and no GNSS fix of the plant steps in between is lost.
+  SensorReadings<Scalar> take_readings() noexcept { return sensors_.take(); }
   /// Time since reset [us] and [s].
   TimeUs time_us() const noexcept { return time_; }
   Scalar time() const noexcept { return to_seconds<Scalar>(time_); }

@@ -3,7 +3,10 @@
 // through a fixed-size delay line), Pitot true airspeed (noise, scale error), attitude and body
 // rates (noise, bias), barometric altitude (noise, bias); and faults switched on at a time
 // (Pitot frozen or drifting to zero, GNSS outage, GNSS position jump, heading-bias step).
-// Times are integer microseconds (delay_line.hpp); NED, SI; altitude is up.
+// A reading's `fresh` flag is latched: it stays set from the update that brought the sample
+// until the consumer takes the readings (take()), so a consumer slower than the sensors (a
+// 10 Hz autopilot on a 50 Hz plant) cannot miss a fix. Times are integer microseconds
+// (delay_line.hpp); NED, SI; altitude is up.
 #pragma once
 
 #include <cmath>
@@ -49,7 +52,7 @@ struct GnssReading {
   Vector3<Scalar> velocity{Vector3<Scalar>::Zero()};  ///< NED [m/s]
   TimeUs time_of_validity{0};  ///< when the fix was true [us] (its release time minus the latency)
   bool valid{false};           ///< a fix is available (false before the first one and in an outage)
-  bool fresh{false};           ///< a new fix arrived in the last update
+  bool fresh{false};           ///< a new fix arrived since the last take() (cleared in an outage)
 };
 
 /// Pitot true airspeed.
@@ -58,7 +61,7 @@ struct AirspeedReading {
   Scalar true_airspeed{0};  ///< [m/s]
   TimeUs time{0};
   bool valid{false};
-  bool fresh{false};
+  bool fresh{false};  ///< a new sample arrived since the last take()
 };
 
 /// Attitude and body rates (an AHRS output).
@@ -68,7 +71,7 @@ struct AttitudeReading {
   Vector3<Scalar> body_rates{Vector3<Scalar>::Zero()};  ///< [rad/s], FRD
   TimeUs time{0};
   bool valid{false};
-  bool fresh{false};
+  bool fresh{false};  ///< a new sample arrived since the last take()
 };
 
 /// Barometric altitude above the NED origin (up).
@@ -77,7 +80,7 @@ struct BaroReading {
   Scalar altitude{0};  ///< [m], up
   TimeUs time{0};
   bool valid{false};
-  bool fresh{false};
+  bool fresh{false};  ///< a new sample arrived since the last take()
 };
 
 /// Everything the sensors report.
@@ -255,7 +258,6 @@ class Sensors {
     if (t < last_update_) return Status::rejected_bad_dt;
     last_update_ = t;
     const Faults& f = params_.faults;
-    readings_.gnss.fresh = readings_.airspeed.fresh = readings_.attitude.fresh = readings_.baro.fresh = false;
 
     // GNSS: sample into the delay line, release what is due.
     const bool outage = f.gnss_outage && t >= to_us(f.gnss_outage_start) && t < to_us(f.gnss_outage_end);
@@ -282,6 +284,7 @@ class Sensors {
     if (outage) {
       delay_.clear();
       readings_.gnss.valid = false;
+      readings_.gnss.fresh = false;  // a fix lost in the outage is not to be used
     }
 
     // Pitot.
@@ -329,8 +332,16 @@ class Sensors {
     return Status::ok;
   }
 
-  /// The latest readings; `fresh` marks those that arrived in the last update.
+  /// The latest readings; `fresh` marks those that arrived since the last take() (or reset).
   const Readings& readings() const noexcept { return readings_; }
+  /// The latest readings with their `fresh` flags as they are, then clears every flag: call it
+  /// once per consumer cycle (e.g. each 10 Hz autopilot step, however many updates ran since),
+  /// and each sample is reported fresh exactly once.
+  Readings take() noexcept {
+    const Readings r = readings_;
+    readings_.gnss.fresh = readings_.airspeed.fresh = readings_.attitude.fresh = readings_.baro.fresh = false;
+    return r;
+  }
   /// The GNSS position bias now (NED) [m] (without a jump fault).
   const Vector3<Scalar>& gnss_bias() const noexcept { return bias_; }
   const Params& params() const noexcept { return params_; }
