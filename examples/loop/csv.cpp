@@ -88,6 +88,18 @@ std::vector<double> CsvTable::numbers(const std::string& name) const {
   return v;
 }
 
+std::string format_fixed(double v, int decimals) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+std::string format_general(double v, int digits) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+
 void write_csv(const std::string& path, const std::vector<std::string>& header,
                const std::vector<std::vector<double>>& rows) {
   std::FILE* f = std::fopen(path.c_str(), "w");
@@ -96,6 +108,19 @@ void write_csv(const std::string& path, const std::vector<std::string>& header,
   std::fprintf(f, "\n");
   for (const auto& r : rows) {
     for (std::size_t i = 0; i < r.size(); ++i) std::fprintf(f, "%s%.9g", i ? "," : "", r[i]);
+    std::fprintf(f, "\n");
+  }
+  if (std::fclose(f) != 0) throw CsvError(path + ": write failed");
+}
+
+void write_csv(const std::string& path, const std::vector<std::string>& header,
+               const std::vector<std::vector<std::string>>& rows) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (f == nullptr) throw CsvError(path + ": cannot write file");
+  for (std::size_t i = 0; i < header.size(); ++i) std::fprintf(f, "%s%s", i ? "," : "", header[i].c_str());
+  std::fprintf(f, "\n");
+  for (const auto& r : rows) {
+    for (std::size_t i = 0; i < r.size(); ++i) std::fprintf(f, "%s%s", i ? "," : "", r[i].c_str());
     std::fprintf(f, "\n");
   }
   if (std::fclose(f) != 0) throw CsvError(path + ": write failed");

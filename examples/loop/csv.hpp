@@ -44,8 +44,16 @@ class CsvTable {
   std::vector<std::vector<std::string>> cells_;
 };
 
+/// A number as text: `decimals` after the point ("%.*f"), or `digits` significant ("%.*g").
+std::string format_fixed(double v, int decimals);
+std::string format_general(double v, int digits);
+
 /// Writes a CSV with a header and rows of numbers (full double precision).
 void write_csv(const std::string& path, const std::vector<std::string>& header,
                const std::vector<std::vector<double>>& rows);
+/// Writes a CSV with a header and rows of text cells (written as given; no quoting, so a
+/// cell must not hold a comma).
+void write_csv(const std::string& path, const std::vector<std::string>& header,
+               const std::vector<std::vector<std::string>>& rows);
 
 }  // namespace leeway::loop
