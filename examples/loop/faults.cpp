@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -207,7 +208,8 @@ double median(std::vector<double> v) {
 
 std::vector<FaultCell> run_fault_cells(const std::string& scenario, const std::vector<GuidanceLaw>& laws,
                                        const std::vector<WindSource>& sources, const std::vector<std::string>& faults,
-                                       int seeds, std::uint64_t first_seed, unsigned threads) {
+                                       int seeds, std::uint64_t first_seed, unsigned threads,
+                                       const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<std::string> names = faults;
   if (names.empty()) {
     for (const auto& s : fault_specs()) names.push_back(s.name);
@@ -225,7 +227,8 @@ std::vector<FaultCell> run_fault_cells(const std::string& scenario, const std::v
     }
   }
   std::vector<std::vector<FaultRunResult>> results(jobs.size());
-  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex progress_mutex;
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
   auto worker = [&] {
     for (std::size_t i = next++; i < jobs.size(); i = next++) {
@@ -235,6 +238,11 @@ std::vector<FaultCell> run_fault_cells(const std::string& scenario, const std::v
       c.wind = jobs[i].wind;
       c.seed = jobs[i].seed;
       results[i] = run_faults(c, names);
+      const std::size_t d = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(d, jobs.size());
+      }
     }
   };
   std::vector<std::thread> pool;

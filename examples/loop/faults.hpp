@@ -1,4 +1,4 @@
-// Faults in closed loop (issue 15): named sensor faults and a gust placed on a survey line of
+// Faults in closed loop: named sensor faults and a gust placed on a survey line of
 // a scenario (gentle by default) after the estimators have settled, each flown beside its
 // fault-free twin (same seed, identical up to the onset), and scored: the largest deviation
 // from the route during and after the fault, whether and how soon the estimators reported a
@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -78,10 +79,12 @@ struct FaultCell {
 };
 
 /// Every law x source x fault for seeds first_seed .. first_seed + seeds - 1, on `threads`
-/// threads (0: all cores); cells in the order law, source, fault.
+/// threads (0: all cores); cells in the order law, source, fault. `progress` (optional) is
+/// called after each (law, source, seed) job with (done, total), one call at a time.
 std::vector<FaultCell> run_fault_cells(const std::string& scenario, const std::vector<GuidanceLaw>& laws,
                                        const std::vector<WindSource>& sources, const std::vector<std::string>& faults,
-                                       int seeds, std::uint64_t first_seed, unsigned threads = 0);
+                                       int seeds, std::uint64_t first_seed, unsigned threads = 0,
+                                       const std::function<void(std::size_t, std::size_t)>& progress = {});
 
 /// Median of a list (NaN if empty).
 double median(std::vector<double> v);

@@ -1,5 +1,6 @@
 #include "monte_carlo.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -23,10 +24,13 @@ Estimate estimate(const std::vector<double>& v) {
 }
 
 std::vector<CellResult> run_cells(const std::vector<RunConfig>& configs, int seeds, std::uint64_t first_seed,
-                                  unsigned threads, const std::function<void(std::size_t, std::size_t)>& progress) {
+                                  unsigned threads, const std::function<void(std::size_t, std::size_t)>& progress,
+                                  int logged_seeds) {
   const std::size_t per = static_cast<std::size_t>(seeds > 0 ? seeds : 0);
   const std::size_t total = configs.size() * per;
+  const std::size_t logged = std::min(per, static_cast<std::size_t>(std::max(logged_seeds, 0)));
   std::vector<RunResult> results(total);
+  std::vector<std::vector<LogRow>> logs(total);
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex progress_mutex;
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
@@ -34,7 +38,7 @@ std::vector<CellResult> run_cells(const std::vector<RunConfig>& configs, int see
     for (std::size_t i = next++; i < total; i = next++) {
       RunConfig c = configs[i / per];
       c.seed = first_seed + i % per;
-      results[i] = run(c);
+      results[i] = run(c, i % per < logged ? &logs[i] : nullptr);
       const std::size_t d = ++done;
       if (progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
@@ -55,6 +59,7 @@ std::vector<CellResult> run_cells(const std::vector<RunConfig>& configs, int see
     for (std::size_t s = 0; s < per; ++s) {
       const RunResult& r = results[c * per + s];
       cell.per_run.push_back(r);
+      if (s < logged) cell.logs.push_back(std::move(logs[c * per + s]));
       dt.push_back(r.cross_track_true.mean_abs);
       dow.push_back(r.cross_track_own.mean_abs);
       alt.push_back(r.altitude.rms);

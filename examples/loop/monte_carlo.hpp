@@ -32,12 +32,16 @@ struct CellResult {
   int non_finite = 0;       ///< runs with a non-finite value (must be 0)
   int rejections = 0;       ///< autopilot steps rejected, summed (must be 0)
   std::vector<RunResult> per_run;  ///< in seed order
+  std::vector<std::vector<LogRow>> logs;  ///< the 10 Hz logs of the first `logged_seeds` seeds
 };
 
 /// Runs every config for seeds first_seed .. first_seed + seeds - 1 on `threads` threads
-/// (0: all cores). `progress` (optional) is called after each run with (done, total).
+/// (0: all cores). `progress` (optional) is called after each run with (done, total), one
+/// call at a time. The runs of the first `logged_seeds` seeds of each config also keep their
+/// log (CellResult::logs); a logged run scores exactly as an unlogged one.
 std::vector<CellResult> run_cells(const std::vector<RunConfig>& configs, int seeds, std::uint64_t first_seed,
                                   unsigned threads = 0,
-                                  const std::function<void(std::size_t, std::size_t)>& progress = {});
+                                  const std::function<void(std::size_t, std::size_t)>& progress = {},
+                                  int logged_seeds = 0);
 
 }  // namespace leeway::loop
