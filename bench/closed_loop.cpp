@@ -1,65 +1,67 @@
 // The closed-loop benchmark: Monte Carlo over seeds of every scenario x guidance law x wind
-// source, on all cores; writes a markdown table (mean and 95% confidence interval) that the
-// README quotes.
-//
-//   bench_closed_loop [--seeds 100] [--out FILE.md] [--scenario NAME ...] [--quick]
+// source (or the ones named), on all cores; prints a markdown table (mean and 95% confidence
+// interval) that docs/results.md quotes, and with --out writes it as closed_loop.md and
+// closed_loop.csv into that folder (docs/tools.md).
 //
 // --quick (CI): 2 seeds per cell, every cell run twice; fails (exit 1) on any non-finite value,
 // any rejected autopilot step or any difference between the two runs (determinism).
 #include <chrono>
 #include <cmath>
-#include <thread>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
+#include "cli.hpp"
+#include "csv.hpp"
 #include "monte_carlo.hpp"
 
 using namespace leeway;
 using namespace leeway::loop;
 
+namespace {
+constexpr const char* kTool = "bench_closed_loop";
+
+std::string estimate_text(const Estimate& e) { return format_fixed(e.mean, 2) + " +- " + format_fixed(e.ci95, 2); }
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"Closed-loop Monte Carlo benchmark of leeway's wind sources and guidance laws"};
+  CLI::App app{"Closed-loop Monte Carlo benchmark of leeway's wind sources and guidance laws (docs/tools.md)"};
+  std::vector<std::string> scenarios = scenario_names(), guidance = cli::guidance_names(), winds = cli::wind_names();
   int seeds = 100;
+  std::uint64_t first_seed = 1;
+  unsigned threads = 0;
   std::string out;
-  std::vector<std::string> scenarios;
   bool quick = false;
-  app.add_option("--seeds", seeds, "seeds per cell")->check(CLI::Range(1, 100000));
-  app.add_option("--out", out, "markdown file to write");
-  app.add_option("--scenario", scenarios, "scenarios (default: all)")->check(CLI::IsMember(scenario_names()));
-  app.add_flag("--quick", quick, "CI mode: few seeds, determinism and finiteness only");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "bench_closed_loop: %s\n", e.what());
-    return 2;
-  }
-  if (scenarios.empty()) scenarios = scenario_names();
-  if (quick) seeds = 2;
+  cli::add_names(app, "--scenario", scenarios, scenario_names(), "scenarios");
+  cli::add_names(app, "--guidance", guidance, cli::guidance_names(), "guidance laws");
+  cli::add_names(app, "--wind", winds, cli::wind_names(), "wind sources");
+  auto* seeds_option = cli::add_seeds(app, seeds);
+  cli::add_first_seed(app, first_seed);
+  cli::add_threads(app, threads);
+  cli::add_out(app, out, "folder for closed_loop.md and closed_loop.csv, created if missing (default: none, stdout only)");
+  app.add_flag("--quick", quick, "CI mode: 2 seeds (unless --seeds is given), every cell run twice; exit 1 on a "
+                                 "non-finite value, a rejected step or a difference between the two runs");
+  if (const int rc = cli::parse(app, argc, argv, kTool); rc >= 0) return rc;
+  if (quick && seeds_option->count() == 0) seeds = 2;
 
   std::vector<RunConfig> configs;
   for (const auto& s : scenarios) {
-    for (GuidanceLaw g : all_guidance_laws()) {
-      for (WindSource w : all_wind_sources()) configs.push_back(RunConfig{s, g, w, 1});
+    for (GuidanceLaw g : cli::to_guidance(guidance)) {
+      for (WindSource w : cli::to_wind(winds)) configs.push_back(RunConfig{s, g, w, first_seed});
     }
   }
   const auto t0 = std::chrono::steady_clock::now();
-  auto progress = [](std::size_t done, std::size_t total) {
-    if (done % 50 == 0 || done == total) std::fprintf(stderr, "\r%zu/%zu runs", done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-  };
-  const auto cells = run_cells(configs, seeds, 1, 0, progress);
+  cli::Progress progress("runs");
+  const auto cells = run_cells(configs, seeds, first_seed, threads, std::ref(progress));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   int failures = 0;
   if (quick) {
-    const auto again = run_cells(configs, seeds, 1, 0);
+    cli::Progress again_progress("runs (determinism check)");
+    const auto again = run_cells(configs, seeds, first_seed, threads, std::ref(again_progress));
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const auto& a = cells[c];
       const auto& b = again[c];
@@ -81,28 +83,37 @@ int main(int argc, char** argv) {
   std::ostringstream md;
   md << "| scenario | guidance | wind source | deviation, true [m] | deviation, own [m] | altitude RMS [m] | wind error RMS [m/s] |\n";
   md << "|---|---|---|---:|---:|---:|---:|\n";
-  char buf[512];
+  std::vector<std::vector<std::string>> rows;
   for (const auto& c : cells) {
-    std::snprintf(buf, sizeof buf, "| %s | %s | %s | %.2f +- %.2f | %.2f +- %.2f | %.2f | %.2f |%s\n",
-                  c.config.scenario.c_str(), to_string(c.config.guidance), to_string(c.config.wind),
-                  c.deviation_true.mean, c.deviation_true.ci95, c.deviation_own.mean, c.deviation_own.ci95,
-                  c.altitude_rms.mean, c.wind_rms.mean, c.unfinished ? " (time cap hit)" : "");
-    md << buf;
+    md << "| " << c.config.scenario << " | " << to_string(c.config.guidance) << " | " << to_string(c.config.wind)
+       << " | " << estimate_text(c.deviation_true) << " | " << estimate_text(c.deviation_own) << " | "
+       << format_fixed(c.altitude_rms.mean, 2) << " | " << format_fixed(c.wind_rms.mean, 2) << " |"
+       << (c.unfinished ? " (time cap hit)" : "") << "\n";
+    rows.push_back({c.config.scenario, to_string(c.config.guidance), to_string(c.config.wind), std::to_string(c.runs),
+                    format_general(c.deviation_true.mean, 6), format_general(c.deviation_true.ci95, 6),
+                    format_general(c.deviation_own.mean, 6), format_general(c.deviation_own.ci95, 6),
+                    format_general(c.altitude_rms.mean, 6), format_general(c.wind_rms.mean, 6),
+                    std::to_string(c.unfinished)});
   }
-  std::snprintf(buf, sizeof buf,
-                "\n%d seeds per cell (seeds 1-%d), %zu runs in %.0f s on %u threads. Deviation: mean |cross-track| on the "
-                "survey lines (excluding turn-arounds and 10 s after each switch), mean over seeds +- 95%% CI.\n",
-                seeds, seeds, configs.size() * static_cast<std::size_t>(seeds), seconds,
-                std::max(1u, std::thread::hardware_concurrency()));
-  md << buf;
+  md << "\n" << seeds << " seeds per cell (seeds " << first_seed << "-" << first_seed + static_cast<std::uint64_t>(seeds) - 1
+     << "), " << configs.size() * static_cast<std::size_t>(seeds) << " runs in " << format_fixed(seconds, 0) << " s on "
+     << threads << " threads. Deviation: mean |cross-track| on the survey lines (excluding turn-arounds and 10 s after "
+        "each switch), mean over seeds +- 95% CI.\n";
   std::fputs(md.str().c_str(), stdout);
   if (!out.empty()) {
-    std::ofstream f(out);
-    if (!f) {
-      std::fprintf(stderr, "bench_closed_loop: cannot write %s\n", out.c_str());
-      return 2;
+    try {
+      std::ofstream f(out + "/closed_loop.md");
+      if (!(f << md.str())) throw std::runtime_error(out + "/closed_loop.md: cannot write file");
+      write_csv(out + "/closed_loop.csv",
+                {"scenario_name", "guidance_name", "wind_name", "runs_count", "deviation_true_mean_m",
+                 "deviation_true_ci95_m", "deviation_own_mean_m", "deviation_own_ci95_m", "altitude_rms_mean_m",
+                 "wind_error_rms_mean_mps", "unfinished_count"},
+                rows);
+      std::fprintf(stderr, "%s: wrote closed_loop.md and closed_loop.csv into %s\n", kTool, out.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", kTool, e.what());
+      return 1;
     }
-    f << md.str();
   }
   if (quick) std::printf("%s: %d cells, %d failed\n", failures ? "FAILED" : "ok", static_cast<int>(cells.size()), failures);
   return failures ? 1 : 0;
