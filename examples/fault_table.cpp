@@ -1,71 +1,62 @@
-// The fault table of docs/faults.md (issue 15): every fault of examples/loop/faults.cpp x wind
-// source x guidance law over a frozen list of seeds, each faulted run beside its fault-free
-// twin; medians and worst over seeds. Definitions in faults.hpp and docs/faults.md.
-//
-//   fault_table [--seeds 20] [--first-seed 1] [--guidance npfg --guidance vector_field]
-//               [--scenario gentle] [--out FILE.md]
+// The fault table of docs/faults.md: every fault of examples/loop/faults.cpp x wind source x
+// guidance law over a frozen list of seeds, each faulted run beside its fault-free twin;
+// medians and worst over seeds. Definitions in faults.hpp and docs/faults.md. Prints the
+// markdown tables; with --out also writes them as fault_table.md and fault_table.csv into
+// that folder (docs/tools.md).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
+#include "cli.hpp"
+#include "csv.hpp"
 #include "faults.hpp"
 
 using namespace leeway;
 using namespace leeway::loop;
 
 namespace {
+constexpr const char* kTool = "fault_table";
 
-std::string num(double x) {
-  if (std::isnan(x)) return "-";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f", x);
-  return b;
-}
-
+std::string num(double x) { return std::isnan(x) ? "-" : format_fixed(x, 1); }
+std::string cell(double x) { return std::isnan(x) ? std::string() : format_general(x, 6); }
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Faults in closed loop: deviation, flags and recovery per fault x wind source x guidance law"};
+  CLI::App app{"Faults in closed loop: deviation, flags and recovery per fault x wind source x guidance law "
+               "(docs/faults.md, docs/tools.md)"};
+  std::vector<std::string> fault_names;
+  for (const auto& f : fault_specs()) fault_names.push_back(f.name);
+  std::vector<std::string> guidance{"npfg", "vector_field"}, faults = fault_names;
+  std::vector<std::string> winds{"none", "triangle", "wind_ekf", "gnss_only", "tracker_paper", "tracker_engineered", "oracle"};
+  std::string scenario = "gentle", out;
   int seeds = 20;
   std::uint64_t first_seed = 1;
-  std::vector<std::string> laws{"npfg", "vector_field"};
-  std::string scenario = "gentle";
-  std::string out;
-  app.add_option("--seeds", seeds, "seeds per cell")->check(CLI::Range(1, 10000));
-  app.add_option("--first-seed", first_seed, "first seed of the list");
-  app.add_option("--guidance", laws, "guidance laws (l1, vector_field, npfg)");
-  app.add_option("--scenario", scenario, "base scenario")->check(CLI::IsMember(scenario_names()));
-  app.add_option("--out", out, "markdown file to write");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "fault_table: %s\n", e.what());
-    return 2;
-  }
-  std::vector<GuidanceLaw> gl;
-  try {
-    for (const auto& l : laws) gl.push_back(parse_guidance(l));
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "fault_table: %s\n", e.what());
-    return 2;
-  }
-  const std::vector<WindSource> sources{WindSource::none,          WindSource::triangle,      WindSource::wind_ekf,
-                                        WindSource::gnss_only,     WindSource::tracker_paper, WindSource::tracker_engineered,
-                                        WindSource::oracle};
+  unsigned threads = 0;
+  cli::add_name(app, "--scenario", scenario, scenario_names(), "base scenario the faults are added to");
+  cli::add_names(app, "--guidance", guidance, cli::guidance_names(), "guidance laws");
+  cli::add_names(app, "--wind", winds, cli::wind_names(), "wind sources");
+  cli::add_names(app, "--fault", faults, fault_names, "faults");
+  cli::add_seeds(app, seeds);
+  cli::add_first_seed(app, first_seed);
+  cli::add_threads(app, threads);
+  cli::add_out(app, out, "folder for fault_table.md and fault_table.csv, created if missing (default: none, stdout only)");
+  if (const int rc = cli::parse(app, argc, argv, kTool); rc >= 0) return rc;
+
+  const std::vector<GuidanceLaw> gl = cli::to_guidance(guidance);
+  const std::vector<WindSource> sources = cli::to_wind(winds);
   const auto t0 = std::chrono::steady_clock::now();
-  const auto cells = run_fault_cells(scenario, gl, sources, {}, seeds, first_seed);
+  cli::Progress progress("jobs (one law, source and seed through every fault)");
+  const auto cells = run_fault_cells(scenario, gl, sources, faults, seeds, first_seed, threads, std::ref(progress));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::ostringstream md;
+  std::vector<std::vector<std::string>> rows;
   int bad = 0;
   for (GuidanceLaw g : gl) {
     md << "\n### " << to_string(g) << "\n\n";
@@ -82,26 +73,36 @@ int main(int argc, char** argv) {
          << num(c.median_latency) << " / " << num(c.worst_latency) << " | " << c.recovered << "/" << n << " | "
          << num(c.median_recovery) << " / " << num(c.worst_recovery) << " | " << c.false_flags << "/" << n << " |"
          << (c.non_finite || c.rejections ? " **non-finite or rejected steps**" : "") << "\n";
+      rows.push_back({to_string(g), c.fault, to_string(c.wind), std::to_string(n), cell(c.median_during),
+                      cell(c.worst_during), cell(c.median_nominal_during), cell(c.median_after), cell(c.worst_after),
+                      cell(c.median_nominal_after), std::to_string(c.flagged), cell(c.median_latency),
+                      cell(c.worst_latency), std::to_string(c.recovered), cell(c.median_recovery),
+                      cell(c.worst_recovery), std::to_string(c.false_flags),
+                      std::to_string(c.non_finite + c.rejections)});
     }
   }
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "\nScenario %s, seeds %llu-%llu (%d per cell), %zu cells, %zu faulted runs and %zu twins in %.0f s on %u "
-                "threads. Cells: median / worst over seeds; latency and recovery over the runs that flagged or recovered.\n",
-                scenario.c_str(), static_cast<unsigned long long>(first_seed),
-                static_cast<unsigned long long>(first_seed + static_cast<std::uint64_t>(seeds) - 1), seeds, cells.size(),
-                cells.size() * static_cast<std::size_t>(seeds), gl.size() * sources.size() * static_cast<std::size_t>(seeds),
-                seconds, std::max(1u, std::thread::hardware_concurrency()));
-  md << buf;
+  md << "\nScenario " << scenario << ", seeds " << first_seed << "-" << first_seed + static_cast<std::uint64_t>(seeds) - 1
+     << " (" << seeds << " per cell), " << cells.size() << " cells, " << cells.size() * static_cast<std::size_t>(seeds)
+     << " faulted runs and " << gl.size() * sources.size() * static_cast<std::size_t>(seeds) << " twins in "
+     << format_fixed(seconds, 0) << " s on " << threads
+     << " threads. Cells: median / worst over seeds; latency and recovery over the runs that flagged or recovered.\n";
   std::fputs(md.str().c_str(), stdout);
   if (!out.empty()) {
-    std::ofstream f(out);
-    if (!f) {
-      std::fprintf(stderr, "fault_table: cannot write %s\n", out.c_str());
-      return 2;
+    try {
+      std::ofstream f(out + "/fault_table.md");
+      if (!(f << md.str())) throw std::runtime_error(out + "/fault_table.md: cannot write file");
+      write_csv(out + "/fault_table.csv",
+                {"guidance_name", "fault_name", "wind_name", "runs_count", "max_during_median_m", "max_during_worst_m",
+                 "nominal_max_during_median_m", "max_after_median_m", "max_after_worst_m", "nominal_max_after_median_m",
+                 "flagged_count", "latency_median_s", "latency_worst_s", "recovered_count", "recovery_median_s",
+                 "recovery_worst_s", "false_flags_count", "bad_runs_count"},
+                rows);
+      std::fprintf(stderr, "%s: wrote fault_table.md and fault_table.csv into %s\n", kTool, out.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", kTool, e.what());
+      return 1;
     }
-    f << md.str();
   }
-  if (bad) std::fprintf(stderr, "fault_table: %d non-finite runs or rejected steps\n", bad);
+  if (bad) std::fprintf(stderr, "%s: %d non-finite runs or rejected steps\n", kTool, bad);
   return bad ? 1 : 0;
 }
