@@ -1,91 +1,87 @@
 // crab_table: for a given airspeed and wind, the heading, crab angle and ground speed that
-// fly each course of a survey (every 30 degrees), from the core 2-D velocity triangle, and
-// which courses cannot be flown. Prints a table and optionally writes it as CSV.
+// fly each course of a survey (every --course-step-deg), from the core 2-D velocity triangle,
+// and which courses cannot be flown. Prints a markdown table; with --out also writes it as
+// crab_table.md and crab_table.csv into that folder (docs/tools.md).
 //
-//   crab_table [--airspeed V] [--wind-speed W] [--wind-from DEG] [--out FILE.csv]
-//
-// The wind is given the meteorological way here, as the direction it blows FROM (a printed
-// report); inside leeway a wind vector always points where the air goes.
+// The wind is given as leeway states it everywhere: the direction it blows TOWARD (clockwise
+// from north). The printed report also names the meteorological "from" direction, labelled.
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "cli.hpp"
+#include "csv.hpp"
 #include "leeway/core.hpp"
 
-namespace {
-bool parse_number(const char* text, double& out) {
-  char* end = nullptr;
-  out = std::strtod(text, &end);
-  return end != text && *end == '\0' && std::isfinite(out);
-}
-
-[[noreturn]] void usage_error(const std::string& message) {
-  std::fprintf(stderr, "crab_table: %s (try --help)\n", message.c_str());
-  std::exit(2);
-}
-}  // namespace
+using leeway::loop::format_fixed;
+using leeway::loop::format_general;
+namespace cli = leeway::loop::cli;
 
 int main(int argc, char** argv) {
-  double airspeed = 16.0, wind_speed = 5.0, wind_from_deg = 240.0;
-  const char* csv_path = nullptr;
-  for (int i = 1; i < argc; ++i) {
-    const char* arg = argv[i];
-    if (std::strcmp(arg, "--help") == 0) {
-      std::printf("usage: crab_table [--airspeed V] [--wind-speed W] [--wind-from DEG] [--out FILE.csv]\n");
-      return 0;
-    }
-    if (i + 1 >= argc) usage_error(std::string("missing value after ") + arg);
-    const char* value = argv[++i];
-    double* target = nullptr;
-    if (std::strcmp(arg, "--airspeed") == 0) target = &airspeed;
-    else if (std::strcmp(arg, "--wind-speed") == 0) target = &wind_speed;
-    else if (std::strcmp(arg, "--wind-from") == 0) target = &wind_from_deg;
-    else if (std::strcmp(arg, "--out") == 0) csv_path = value;
-    else usage_error(std::string("unknown option ") + arg);
-    if (target != nullptr && !parse_number(value, *target)) {
-      usage_error(std::string("bad value '") + value + "' for " + arg);
-    }
-  }
-  if (!(airspeed > 0.0)) usage_error("--airspeed must be positive");
-  if (wind_speed < 0.0) usage_error("--wind-speed must not be negative");
+  constexpr const char* kTool = "crab_table";
+  CLI::App app{"Heading, crab angle and ground speed for each course in a given wind (docs/tools.md)"};
+  double airspeed = 16.0, wind_speed = 5.0, wind_toward_deg = 60.0, step_deg = 30.0;
+  std::string out;
+  app.add_option("--airspeed", airspeed, "true airspeed [m/s], > 0 (default: 16)")
+      ->type_name("MPS")
+      ->check(cli::positive_number());
+  app.add_option("--wind-speed", wind_speed, "wind speed [m/s], >= 0 (default: 5)")
+      ->type_name("MPS")
+      ->check(cli::non_negative_number());
+  app.add_option("--wind-toward-deg", wind_toward_deg,
+                 "direction the wind blows TOWARD [deg], clockwise from north, -360..360 (default: 60, i.e. a wind "
+                 "from 240)")
+      ->type_name("DEG")
+      ->check(cli::number_in(-360.0, 360.0));
+  app.add_option("--course-step-deg", step_deg, "spacing of the courses in the table [deg], 1..180 (default: 30)")
+      ->type_name("DEG")
+      ->check(cli::number_in(1.0, 180.0));
+  cli::add_out(app, out, "folder for crab_table.md and crab_table.csv, created if missing (default: none, stdout only)");
+  if (const int rc = cli::parse(app, argc, argv, kTool); rc >= 0) return rc;
 
-  // The air moves toward wind_from + 180 degrees.
-  const double toward = leeway::deg_to_rad(wind_from_deg + 180.0);
+  const double toward = leeway::deg_to_rad(wind_toward_deg);
   const leeway::Vector2<double> wind(wind_speed * std::cos(toward), wind_speed * std::sin(toward));
-
-  std::FILE* csv = nullptr;
-  if (csv_path != nullptr) {
-    csv = std::fopen(csv_path, "w");
-    if (csv == nullptr) usage_error(std::string("cannot write ") + csv_path);
-    std::fprintf(csv, "course_deg,status,heading_deg,crab_deg,ground_speed_mps\n");
-  }
-  std::printf("airspeed %.1f m/s, wind %.1f m/s from %.0f deg (blowing toward %.0f deg)\n\n", airspeed,
-              wind_speed, wind_from_deg, leeway::rad_to_deg(leeway::wrap_two_pi(toward)));
-  std::printf("| course [deg] | heading [deg] | crab [deg] | ground speed [m/s] |\n");
-  std::printf("|---:|---:|---:|---:|\n");
-  for (int c = 0; c < 360; c += 30) {
+  std::ostringstream md;
+  md << "airspeed " << format_fixed(airspeed, 1) << " m/s, wind " << format_fixed(wind_speed, 1)
+     << " m/s toward " << format_fixed(leeway::rad_to_deg(leeway::wrap_two_pi(toward)), 0)
+     << " deg (meteorological: from " << format_fixed(leeway::rad_to_deg(leeway::wrap_two_pi(toward + leeway::pi<double>)), 0)
+     << " deg)\n\n";
+  md << "| course [deg] | heading [deg] | crab [deg] | ground speed [m/s] |\n";
+  md << "|---:|---:|---:|---:|\n";
+  std::vector<std::vector<std::string>> rows;
+  for (int k = 0; k * step_deg < 360.0 - 1e-9; ++k) {
+    const double c = k * step_deg;
     leeway::CourseSolution<double> sol;
-    const leeway::Status st = leeway::heading_for_course(leeway::deg_to_rad(double(c)), airspeed, wind, sol);
+    const leeway::Status st = leeway::heading_for_course(leeway::deg_to_rad(c), airspeed, wind, sol);
     if (st == leeway::Status::ok) {
-      std::printf("| %3d | %6.1f | %+5.1f | %5.2f |\n", c, leeway::rad_to_deg(leeway::wrap_two_pi(sol.heading)),
-                  leeway::rad_to_deg(sol.crab), sol.ground_speed);
+      const double heading = leeway::rad_to_deg(leeway::wrap_two_pi(sol.heading)), crab = leeway::rad_to_deg(sol.crab);
+      std::string crab_text = format_fixed(crab, 1);
+      if (crab_text == "-0.0") crab_text = "0.0";
+      if (crab_text[0] != '-' && crab_text != "0.0") crab_text = "+" + crab_text;
+      md << "| " << format_general(c, 6) << " | " << format_fixed(heading, 1) << " | " << crab_text << " | "
+         << format_fixed(sol.ground_speed, 2) << " |\n";
+      rows.push_back({format_general(c, 6), "ok", format_fixed(heading, 6), format_fixed(crab, 6),
+                      format_fixed(sol.ground_speed, 6)});
     } else {
-      std::printf("| %3d | cannot be flown (%s) | | |\n", c, leeway::to_string(st));
-    }
-    if (csv != nullptr) {
-      if (st == leeway::Status::ok) {
-        std::fprintf(csv, "%d,ok,%.6f,%.6f,%.6f\n", c, leeway::rad_to_deg(leeway::wrap_two_pi(sol.heading)),
-                     leeway::rad_to_deg(sol.crab), sol.ground_speed);
-      } else {
-        std::fprintf(csv, "%d,%s,,,\n", c, leeway::to_string(st));
-      }
+      md << "| " << format_general(c, 6) << " | cannot be flown (" << leeway::to_string(st) << ") | | |\n";
+      rows.push_back({format_general(c, 6), leeway::to_string(st), "", "", ""});
     }
   }
-  if (csv != nullptr) {
-    std::fclose(csv);
-    std::printf("\nwrote %s\n", csv_path);
+  std::fputs(md.str().c_str(), stdout);
+  if (!out.empty()) {
+    try {
+      std::ofstream f(out + "/crab_table.md");
+      if (!(f << md.str())) throw std::runtime_error(out + "/crab_table.md: cannot write file");
+      leeway::loop::write_csv(out + "/crab_table.csv",
+                              {"course_deg", "status_name", "heading_deg", "crab_deg", "ground_speed_mps"}, rows);
+      std::fprintf(stderr, "%s: wrote crab_table.md and crab_table.csv into %s\n", kTool, out.c_str());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "%s: %s\n", kTool, e.what());
+      return 1;
+    }
   }
   return 0;
 }
