@@ -2,45 +2,57 @@
 // ground truth (how well each wind predicts the GNSS ground velocity H seconds ahead), beside
 // the autopilot's own estimate, zero wind and low-passes of the raw triangle.
 //
-//   replay_flight FILE.csv --out DIR [--mapping alfa|px4] [--horizon 1 --horizon 10]
+//   replay_flight FILE.csv --out DIR [--mapping alfa|px4] [--horizon 1,10]
 //
-// Writes DIR/<flight>_estimates.csv (every estimator's wind at every sample; the 3-D triangle's
-// also down) and DIR/<flight>_wind.svg (our wind north and east against the autopilot's), and
-// prints the score table. Errors (missing file, column or bad value): one line on stderr, exit code 2.
+// Writes DIR/<flight>_estimates.csv (every estimator's wind at every sample, columns
+// <estimator>_n_mps, _e_mps and for the 3-D triangle _d_mps) and DIR/<flight>_wind.svg (our
+// wind north and east against the autopilot's, in the colours of the closed-loop plots), and
+// prints the score table (docs/tools.md). Errors (missing file, column or bad value, unwritable
+// --out): one line on stderr, exit code 2.
 #include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
+#include "cli.hpp"
 #include "csv.hpp"
 #include "flight_log.hpp"
+#include "plots.hpp"
 #include "svg.hpp"
 #include "wind_replay.hpp"
 
 using namespace leeway::loop;
 
+namespace {
+constexpr const char* kTool = "replay_flight";
+
+// The closed-loop colour of the wind source an estimator implements (docs/tools.md).
+const char* estimator_color(const std::string& key) {
+  if (key == "autopilot") return kTruthColor;  // the reference of this plot
+  if (key == "wind_ekf") return wind_source_color(leeway::WindSource::wind_ekf);
+  if (key == "gnss_only") return wind_source_color(leeway::WindSource::gnss_only);
+  if (key == "tracker") return wind_source_color(leeway::WindSource::tracker_engineered);
+  return wind_source_color(leeway::WindSource::triangle);  // the triangle and its low-passes
+}
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"Replay leeway's wind estimators over a real flight and score them without ground truth"};
+  CLI::App app{"Replay leeway's wind estimators over a real flight and score them without ground truth (docs/tools.md)"};
   std::string file, out_dir, mapping = "alfa";
   std::vector<double> horizons{1.0, 10.0};
-  app.add_option("file", file, "flight log (ALFA CSV, or one ulog2csv topic CSV for --mapping px4)")->required();
-  app.add_option("--out", out_dir, "output folder (created if missing)")->required();
-  app.add_option("--mapping", mapping, "column mapping of the log")->check(CLI::IsMember({"alfa", "px4"}));
-  app.add_option("--horizon", horizons, "prediction horizons H [s]")->check(CLI::PositiveNumber);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "replay_flight: %s\n", e.what());
-    return 2;
-  }
+  app.add_option("file", file, "flight log (ALFA CSV, or one ulog2csv topic CSV for --mapping px4)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cli::add_out(app, out_dir, "output folder, created if missing")->required();
+  cli::add_name(app, "--mapping", mapping, {"alfa", "px4"}, "column mapping of the log");
+  app.add_option("--horizon", horizons, "prediction horizons H [s], a comma list of numbers > 0 (default: 1,10)")
+      ->delimiter(',')
+      ->type_name("S[,S...]")
+      ->check(cli::positive_number());
+  if (const int rc = cli::parse(app, argc, argv, kTool); rc >= 0) return rc;
 
   try {
     const FlightLog f = load_flight(file, mapping);
-    std::filesystem::create_directories(out_dir);
     const std::vector<WindTrack> tracks = all_estimators(f);
 
     std::printf("%s: %zu samples at %.1f Hz, airspeed sensor: %s\n\n", f.name.c_str(), f.size(), 1.0 / f.dt,
@@ -68,9 +80,9 @@ int main(int argc, char** argv) {
 
     std::vector<std::string> header{"t_s"};
     for (const auto& w : tracks) {
-      header.push_back(w.key + "_n");
-      header.push_back(w.key + "_e");
-      if (!w.d.empty()) header.push_back(w.key + "_d");
+      header.push_back(w.key + "_n_mps");
+      header.push_back(w.key + "_e_mps");
+      if (!w.d.empty()) header.push_back(w.key + "_d_mps");
     }
     std::vector<std::vector<double>> rows(f.size());
     for (std::size_t i = 0; i < f.size(); ++i) {
@@ -84,26 +96,25 @@ int main(int argc, char** argv) {
     const std::string base = (std::filesystem::path(out_dir) / f.name).string();
     write_csv(base + "_estimates.csv", header, rows);
 
-    static const char* colors[] = {"#000000", "#999999", "#d62728", "#2ca02c", "#1f77b4", "#9467bd", "#ff7f0e", "#8c564b"};
     Figure fig;
     fig.title = f.name + ": wind estimates (toward), leeway vs the autopilot";
     fig.x_label = "time [s]";
     fig.panels.resize(2);
     fig.panels[0].y_label = "wind north [m/s]";
     fig.panels[1].y_label = "wind east [m/s]";
-    std::size_t c = 0;
     for (const auto& w : tracks) {
       if (w.key == "zero" || w.key.rfind("triangle", 0) == 0) continue;  // zero is flat; raw triangles are noise
       for (int p = 0; p < 2; ++p) {
-        Series s{w.label, f.t, p == 0 ? w.n : w.e, colors[c % 8], w.key == "autopilot"};
+        // The autopilot dashed; the two low-passes share the triangle's colour, the slower dashed.
+        const bool dashed = w.key == "autopilot" || w.key == "lowpass30";
+        Series s{w.label, f.t, p == 0 ? w.n : w.e, estimator_color(w.key), dashed, 1.3};
         fig.panels[static_cast<std::size_t>(p)].series.push_back(std::move(s));
       }
-      ++c;
     }
     write_svg(base + "_wind.svg", fig);
-    std::printf("wrote %s_estimates.csv and %s_wind.svg\n", base.c_str(), base.c_str());
+    std::fprintf(stderr, "%s: wrote %s_estimates.csv and %s_wind.svg\n", kTool, base.c_str(), base.c_str());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "replay_flight: %s\n", e.what());
+    std::fprintf(stderr, "%s: %s\n", kTool, e.what());
     return 2;
   }
   return 0;
