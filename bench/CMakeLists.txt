@@ -22,3 +22,22 @@ if(LEEWAY_BUILD_TESTS AND TARGET bench_closed_loop)
   add_test(NAME "loop: closed-loop benchmark, quick mode" COMMAND bench_closed_loop --quick)
   set_tests_properties("loop: closed-loop benchmark, quick mode" PROPERTIES LABELS loop TIMEOUT 900)
 endif()
+
+# bench_closed_loop is one of the command-line tools (docs/tools.md): the tools component, and
+# the checks of its command line (leeway_cli_test, examples/CMakeLists.txt).
+if(TARGET bench_closed_loop AND LEEWAY_INSTALL)
+  install(TARGETS bench_closed_loop RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}" COMPONENT tools EXCLUDE_FROM_ALL)
+endif()
+if(LEEWAY_BUILD_TESTS AND TARGET bench_closed_loop AND COMMAND leeway_cli_test)
+  leeway_cli_test(NAME "bench_closed_loop --help" TOOL bench_closed_loop ARGS --help EXIT 0 STDERR "^$"
+    STDOUT "--scenario.*default: gentle,strong.*--quick")
+  leeway_cli_test(NAME "bench_closed_loop unknown wind source" TOOL bench_closed_loop ARGS --wind ekf --out @OUT@
+    EXIT 2 STDERR "--wind: ekf not in")
+  leeway_cli_test(NAME "bench_closed_loop --seeds 0" TOOL bench_closed_loop ARGS --seeds 0 --out @OUT@ EXIT 2
+    STDERR "--seeds")
+  leeway_cli_test(NAME "bench_closed_loop --first-seed -1" TOOL bench_closed_loop ARGS --first-seed -1 --out @OUT@
+    EXIT 2 STDERR "--first-seed: '-1' is not an unsigned integer")
+  # Checked before the run (it used to be checked after the whole benchmark).
+  leeway_cli_test(NAME "bench_closed_loop unwritable --out" TOOL bench_closed_loop ARGS --out @FILE@/out EXIT 2
+    STDERR "--out: cannot create the folder")
+endif()

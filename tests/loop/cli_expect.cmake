@@ -1,0 +1,41 @@
+# One command-line check of a tool (registered by leeway_cli_test in examples/CMakeLists.txt).
+#   -DTOOL=<exe> -DARGS=<a|b|c> -DEXPECT_EXIT=<code> [-DEXPECT_STDERR=<regex>]
+#   [-DEXPECT_STDOUT=<regex>] -DWORK=<dir>
+# In ARGS, @OUT@ is replaced by a fresh empty folder and @FILE@ by a regular file. A usage
+# error (exit code 2) must come before any work: nothing on stdout, no file in the fresh folder.
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}/out")
+file(WRITE "${WORK}/afile" "a regular file\n")
+string(REPLACE "|" ";" args "${ARGS}")
+string(REPLACE "@OUT@" "${WORK}/out" args "${args}")
+string(REPLACE "@FILE@" "${WORK}/afile" args "${args}")
+execute_process(COMMAND "${TOOL}" ${args}
+  WORKING_DIRECTORY "${WORK}"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 100)
+message(STATUS "exit code ${rc}\nstdout: ${out}\nstderr: ${err}")
+if(NOT "${rc}" STREQUAL "${EXPECT_EXIT}")
+  message(FATAL_ERROR "expected exit code ${EXPECT_EXIT}, got ${rc}")
+endif()
+if(NOT "${EXPECT_STDERR}" STREQUAL "" AND NOT "${err}" MATCHES "${EXPECT_STDERR}")
+  message(FATAL_ERROR "stderr does not match '${EXPECT_STDERR}'")
+endif()
+if(NOT "${EXPECT_STDOUT}" STREQUAL "" AND NOT "${out}" MATCHES "${EXPECT_STDOUT}")
+  message(FATAL_ERROR "stdout does not match '${EXPECT_STDOUT}'")
+endif()
+if("${EXPECT_EXIT}" STREQUAL "2")
+  if(NOT "${out}" STREQUAL "")
+    message(FATAL_ERROR "a usage error printed results on stdout: it came after some work")
+  endif()
+  string(REGEX MATCHALL "\n" lines "${err}")
+  list(LENGTH lines n)
+  if(NOT n EQUAL 1)
+    message(FATAL_ERROR "a usage error is one line on stderr, got ${n}")
+  endif()
+  file(GLOB written "${WORK}/out/*")
+  if(written)
+    message(FATAL_ERROR "a usage error wrote files: ${written}")
+  endif()
+endif()
+if("${EXPECT_EXIT}" STREQUAL "0" AND "${args}" MATCHES "--help" AND NOT "${out}" MATCHES "--out|--first-seed|--problem|--airspeed")
+  message(FATAL_ERROR "--help printed no options on stdout")
+endif()

@@ -1,0 +1,36 @@
+# The tools component: `cmake --install <build> --component tools --prefix <p>` installs every
+# command-line tool into <p>/bin and nothing else, an installed tool runs (--help), and the
+# plain install (headers + package) installs no tool.
+#   -DBINARY_DIR=<build> -DWORK=<dir> -DTOOLS=<a|b|c>
+file(REMOVE_RECURSE "${WORK}")
+string(REPLACE "|" ";" tools "${TOOLS}")
+execute_process(COMMAND "${CMAKE_COMMAND}" --install "${BINARY_DIR}" --component tools --prefix "${WORK}/tools"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "install of the tools component failed: ${out}${err}")
+endif()
+foreach(t IN LISTS tools)
+  if(NOT EXISTS "${WORK}/tools/bin/${t}")
+    message(FATAL_ERROR "the tools component did not install bin/${t}")
+  endif()
+endforeach()
+if(EXISTS "${WORK}/tools/include")
+  message(FATAL_ERROR "the tools component installed the headers too")
+endif()
+execute_process(COMMAND "${WORK}/tools/bin/fixed_wing_loop" --help RESULT_VARIABLE rc OUTPUT_VARIABLE help)
+if(NOT rc EQUAL 0 OR NOT help MATCHES "--scenario" OR NOT help MATCHES "tracker_engineered")
+  message(FATAL_ERROR "the installed fixed_wing_loop --help failed (${rc}):\n${help}")
+endif()
+execute_process(COMMAND "${CMAKE_COMMAND}" --install "${BINARY_DIR}" --prefix "${WORK}/plain"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "the plain install failed: ${out}${err}")
+endif()
+if(NOT EXISTS "${WORK}/plain/include/leeway/leeway.hpp")
+  message(FATAL_ERROR "the plain install installed no headers")
+endif()
+foreach(t IN LISTS tools)
+  if(EXISTS "${WORK}/plain/bin/${t}")
+    message(FATAL_ERROR "the plain install installed bin/${t}")
+  endif()
+endforeach()
