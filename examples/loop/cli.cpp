@@ -49,7 +49,7 @@ CLI::Option* add_name(CLI::App& app, const std::string& flag, std::string& value
 
 CLI::Option* add_seeds(CLI::App& app, int& seeds) {
   return app
-      .add_option("--seeds", seeds, "how many seeds per configuration, N >= 1 (default: " + std::to_string(seeds) + ")")
+      .add_option("--seeds", seeds, "how many seeds (runs of each configuration), N >= 1 (default: " + std::to_string(seeds) + ")")
       ->type_name("N")
       ->check(CLI::Range(1, 1000000));
 }
