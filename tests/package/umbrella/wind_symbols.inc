@@ -1,0 +1,8 @@
+// One name from every header leeway/wind.hpp promises (see core_symbols.inc).
+namespace uses_wind {
+using air_density = leeway::Isa<double>;                            // wind/air_density.hpp
+using gnss_wind_estimator = leeway::GnssWindEstimator<double>;      // wind/gnss_wind_estimator.hpp
+using spsa_wind_tracker = leeway::SpsaWindTracker<double>;          // wind/spsa_wind_tracker.hpp
+using wind_ekf = leeway::WindEkf<double>;                           // wind/wind_ekf.hpp
+using wind_triangle = leeway::AirData<double>;                      // wind/wind_triangle.hpp
+}  // namespace uses_wind
