@@ -8,7 +8,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <sstream>
 #include <string>
@@ -100,20 +99,13 @@ int main(int argc, char** argv) {
      << threads << " threads. Deviation: mean |cross-track| on the survey lines (excluding turn-arounds and 10 s after "
         "each switch), mean over seeds +- 95% CI.\n";
   std::fputs(md.str().c_str(), stdout);
-  if (!out.empty()) {
-    try {
-      std::ofstream f(out + "/closed_loop.md");
-      if (!(f << md.str())) throw std::runtime_error(out + "/closed_loop.md: cannot write file");
-      write_csv(out + "/closed_loop.csv",
-                {"scenario_name", "guidance_name", "wind_name", "runs_count", "deviation_true_mean_m",
-                 "deviation_true_ci95_m", "deviation_own_mean_m", "deviation_own_ci95_m", "altitude_rms_mean_m",
-                 "wind_error_rms_mean_mps", "unfinished_count"},
-                rows);
-      std::fprintf(stderr, "%s: wrote closed_loop.md and closed_loop.csv into %s\n", kTool, out.c_str());
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s: %s\n", kTool, e.what());
-      return 1;
-    }
+  if (!out.empty() &&
+      cli::write_tables(out, "closed_loop", md.str(),
+                        {"scenario_name", "guidance_name", "wind_name", "runs_count", "deviation_true_mean_m",
+                         "deviation_true_ci95_m", "deviation_own_mean_m", "deviation_own_ci95_m", "altitude_rms_mean_m",
+                         "wind_error_rms_mean_mps", "unfinished_count"},
+                        rows, kTool) != 0) {
+    return 1;
   }
   if (quick) std::printf("%s: %d cells, %d failed\n", failures ? "FAILED" : "ok", static_cast<int>(cells.size()), failures);
   return failures ? 1 : 0;

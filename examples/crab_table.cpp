@@ -7,7 +7,6 @@
 // from north). The printed report also names the meteorological "from" direction, labelled.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -72,16 +71,8 @@ int main(int argc, char** argv) {
   }
   std::fputs(md.str().c_str(), stdout);
   if (!out.empty()) {
-    try {
-      std::ofstream f(out + "/crab_table.md");
-      if (!(f << md.str())) throw std::runtime_error(out + "/crab_table.md: cannot write file");
-      leeway::loop::write_csv(out + "/crab_table.csv",
-                              {"course_deg", "status_name", "heading_deg", "crab_deg", "ground_speed_mps"}, rows);
-      std::fprintf(stderr, "%s: wrote crab_table.md and crab_table.csv into %s\n", kTool, out.c_str());
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s: %s\n", kTool, e.what());
-      return 1;
-    }
+    return cli::write_tables(out, "crab_table", md.str(),
+                             {"course_deg", "status_name", "heading_deg", "crab_deg", "ground_speed_mps"}, rows, kTool);
   }
   return 0;
 }

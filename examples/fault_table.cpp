@@ -6,10 +6,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -87,21 +85,15 @@ int main(int argc, char** argv) {
      << format_fixed(seconds, 0) << " s on " << threads
      << " threads. Cells: median / worst over seeds; latency and recovery over the runs that flagged or recovered.\n";
   std::fputs(md.str().c_str(), stdout);
-  if (!out.empty()) {
-    try {
-      std::ofstream f(out + "/fault_table.md");
-      if (!(f << md.str())) throw std::runtime_error(out + "/fault_table.md: cannot write file");
-      write_csv(out + "/fault_table.csv",
-                {"guidance_name", "fault_name", "wind_name", "runs_count", "max_during_median_m", "max_during_worst_m",
-                 "nominal_max_during_median_m", "max_after_median_m", "max_after_worst_m", "nominal_max_after_median_m",
-                 "flagged_count", "latency_median_s", "latency_worst_s", "recovered_count", "recovery_median_s",
-                 "recovery_worst_s", "false_flags_count", "bad_runs_count"},
-                rows);
-      std::fprintf(stderr, "%s: wrote fault_table.md and fault_table.csv into %s\n", kTool, out.c_str());
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "%s: %s\n", kTool, e.what());
-      return 1;
-    }
+  if (!out.empty() &&
+      cli::write_tables(out, "fault_table", md.str(),
+                        {"guidance_name", "fault_name", "wind_name", "runs_count", "max_during_median_m",
+                         "max_during_worst_m", "nominal_max_during_median_m", "max_after_median_m", "max_after_worst_m",
+                         "nominal_max_after_median_m", "flagged_count", "latency_median_s", "latency_worst_s",
+                         "recovered_count", "recovery_median_s", "recovery_worst_s", "false_flags_count",
+                         "bad_runs_count"},
+                        rows, kTool) != 0) {
+    return 1;
   }
   if (bad) std::fprintf(stderr, "%s: %d non-finite runs or rejected steps\n", kTool, bad);
   return bad ? 1 : 0;

@@ -9,10 +9,8 @@
 //   <scenario>_<guidance>_seed<S>_wind.svg    the true wind and each estimate's error
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <limits>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -68,28 +66,27 @@ std::string markdown_table(const Scenario& sc, const std::vector<CellResult>& ce
   return md;
 }
 
-void write_csv_table(const std::string& path, const std::string& scenario, const std::vector<CellResult>& cells) {
-  const std::vector<std::string> header{
+const std::vector<std::string>& table_columns() {
+  static const std::vector<std::string> c{
       "scenario_name",         "guidance_name",          "wind_name",           "runs_count",
       "deviation_true_mean_m", "deviation_true_ci95_m",  "deviation_own_mean_m", "deviation_own_ci95_m",
       "change_vs_baseline_true_pct", "altitude_rms_mean_m", "wind_error_rms_mean_mps", "unfinished_count"};
+  return c;
+}
+
+std::vector<std::vector<std::string>> table_rows(const std::string& scenario, const std::vector<CellResult>& cells) {
   std::vector<std::vector<std::string>> rows;
   for (const auto& c : cells) {
     if (c.config.scenario != scenario) continue;
     double pct = 0;
-    const std::string change = change_text(cells, c, &pct);
+    (void)change_text(cells, c, &pct);
     rows.push_back({c.config.scenario, to_string(c.config.guidance), to_string(c.config.wind), std::to_string(c.runs),
                     format_general(c.deviation_true.mean, 6), format_general(c.deviation_true.ci95, 6),
                     format_general(c.deviation_own.mean, 6), format_general(c.deviation_own.ci95, 6),
                     std::isfinite(pct) ? format_general(pct, 6) : std::string(), format_general(c.altitude_rms.mean, 6),
                     format_general(c.wind_rms.mean, 6), std::to_string(c.unfinished)});
   }
-  write_csv(path, header, rows);
-}
-
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream f(path);
-  if (!(f << text)) throw std::runtime_error(path + ": cannot write file");
+  return rows;
 }
 }  // namespace
 
@@ -140,8 +137,7 @@ int main(int argc, char** argv) {
       const std::string md = markdown_table(sc, cells, seeds, first_seed);
       std::fputs(md.c_str(), stdout);
       std::fputs("\n", stdout);
-      write_text(out + "/results_" + name + ".md", md);
-      write_csv_table(out + "/results_" + name + ".csv", name, cells);
+      if (cli::write_tables(out, "results_" + name, md, table_columns(), table_rows(name, cells), kTool) != 0) return 1;
       for (GuidanceLaw g : laws) {
         std::vector<PlotRun> runs;
         for (const auto& c : cells) {
@@ -164,8 +160,7 @@ int main(int argc, char** argv) {
         plots += 3;
       }
     }
-    std::fprintf(stderr, "%s: wrote %zu table(s) (md, csv), %zu log(s) and %zu plot(s) into %s\n", kTool,
-                 scenarios.size(), logs, plots, out.c_str());
+    std::fprintf(stderr, "%s: wrote %zu log(s) and %zu plot(s) into %s\n", kTool, logs, plots, out.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: %s\n", kTool, e.what());
     return 1;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <system_error>
 #include <thread>
 
@@ -165,6 +166,22 @@ int parse(CLI::App& app, int argc, char** argv, const char* tool) {
     return kUsageError;
   }
   return -1;
+}
+
+int write_tables(const std::string& dir, const std::string& stem, const std::string& markdown,
+                 const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
+                 const char* tool) {
+  try {
+    const std::string md = dir + "/" + stem + ".md";
+    std::ofstream f(md);
+    if (!(f << markdown) || !f.flush()) throw std::runtime_error(md + ": cannot write file");
+    write_csv(dir + "/" + stem + ".csv", header, rows);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", tool, e.what());
+    return 1;
+  }
+  std::fprintf(stderr, "%s: wrote %s.md and %s.csv into %s\n", tool, stem.c_str(), stem.c_str(), dir.c_str());
+  return 0;
 }
 
 std::vector<GuidanceLaw> to_guidance(const std::vector<std::string>& names) {

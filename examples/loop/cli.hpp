@@ -63,6 +63,13 @@ int require_directory(const std::string& dir, const char* tool);
 /// --help (printed on stdout), 2 after a usage error (one line on stderr naming the tool).
 int parse(CLI::App& app, int argc, char** argv, const char* tool);
 
+/// Writes a result table into `dir` as <stem>.md (the markdown printed on stdout) and
+/// <stem>.csv (`header` and `rows`); says so on stderr. Returns 0, or 1 after one line on
+/// stderr when a file cannot be written.
+int write_tables(const std::string& dir, const std::string& stem, const std::string& markdown,
+                 const std::vector<std::string>& header, const std::vector<std::vector<std::string>>& rows,
+                 const char* tool);
+
 /// Guidance laws and wind sources from their (already checked) names.
 std::vector<GuidanceLaw> to_guidance(const std::vector<std::string>& names);
 std::vector<WindSource> to_wind(const std::vector<std::string>& names);

@@ -47,6 +47,18 @@ void share_range(std::vector<Panel>& panels, const std::vector<std::vector<doubl
   }
 }
 
+// Small multiples: two columns of panels over time, no legend (each panel's title names it).
+Figure small_multiples(std::string title) {
+  Figure fig;
+  fig.title = std::move(title);
+  fig.x_label = "time [s]";
+  fig.columns = 2;
+  fig.width = 560;
+  fig.panel_height = 140;
+  fig.legend = false;
+  return fig;
+}
+
 }  // namespace
 
 const char* wind_source_color(WindSource w) {
@@ -111,14 +123,8 @@ Figure route_figure(const Scenario& sc, GuidanceLaw g, std::uint64_t seed, const
 }
 
 Figure cross_track_figure(const Scenario& sc, GuidanceLaw g, std::uint64_t seed, const std::vector<PlotRun>& runs) {
-  Figure fig;
-  fig.title = title_of(sc, g, seed) + ": true cross-track error on the scored samples (turn-arounds and " +
-              format_fixed(sc.settle_time, 0) + " s after each switch left out)";
-  fig.x_label = "time [s]";
-  fig.columns = 2;
-  fig.width = 560;
-  fig.panel_height = 140;
-  fig.legend = false;
+  Figure fig = small_multiples(title_of(sc, g, seed) + ": true cross-track error on the scored samples (turn-arounds and " +
+                               format_fixed(sc.settle_time, 0) + " s after each switch left out)");
   std::vector<std::vector<double>> values;
   for (const auto& run : runs) {
     Panel p;
@@ -141,13 +147,8 @@ Figure cross_track_figure(const Scenario& sc, GuidanceLaw g, std::uint64_t seed,
 }
 
 Figure wind_figure(const Scenario& sc, GuidanceLaw g, std::uint64_t seed, const std::vector<PlotRun>& runs) {
-  Figure fig;
-  fig.title = title_of(sc, g, seed) + ": the true wind (toward; north solid, east dashed), then each estimate's error";
-  fig.x_label = "time [s]";
-  fig.columns = 2;
-  fig.width = 560;
-  fig.panel_height = 140;
-  fig.legend = false;
+  Figure fig =
+      small_multiples(title_of(sc, g, seed) + ": the true wind (toward; north solid, east dashed), then each estimate's error");
   if (runs.empty()) return fig;
   Panel truth;
   truth.title = "true wind (gusts included)";
