@@ -30,7 +30,11 @@ double true_loss(const Vec4& x, const Vec4& target) {
 struct Settings {
   long evaluations = 4000;  // quadratic: loss measurements
   long steps = 3000;        // drifting: control periods of 0.1 s
-  double a = 0.5, c = 0.1, stability = -1, alpha = 0.602, gamma = 0.101;  // quadratic, decaying
+  // quadratic, decaying gains: a_0 = a / (1 + A)^0.602 with A = 200 (10% of 2000 iterations):
+  // a = 0.5 gives a_0 = 0.02, a first step of about a_0 |g(x0)| = 0.02 * 9 ~ 0.2, and a_k times
+  // the largest curvature (8) well below 2; c about twice the noise sd (Spall 1998: c near the
+  // noise level); A < 0: automatic.
+  double a = 0.5, c = 0.1, stability = -1, alpha = 0.602, gamma = 0.101;
   double online_a = 0.02, online_c = 0.1;                                // drifting, constant
   double noise_sd = 0.05;
 };
