@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include "leeway/autopilot/autopilot.hpp"
+#include "single_line.hpp"
 #include "support/no_alloc.hpp"
 
 using namespace leeway;
@@ -13,14 +14,7 @@ using namespace leeway;
 namespace {
 template <class S>
 SurveyPlan<S, 8> one_line() {
-  SurveyPlan<S, 8> plan;
-  plan.count = 1;
-  plan.line_count = 1;
-  plan.segments[0].kind = SurveySegment<S>::Kind::line;
-  plan.segments[0].imaging = true;
-  plan.segments[0].line.a = Vector2<S>(S(0), S(0));
-  plan.segments[0].line.b = Vector2<S>(S(2000), S(0));
-  return plan;
+  return test::single_line(S(2000));
 }
 }  // namespace
 

@@ -9,6 +9,7 @@
 
 #include "leeway/autopilot/autopilot.hpp"
 #include "leeway/core/random.hpp"
+#include "single_line.hpp"
 #include "support/no_alloc.hpp"
 
 using namespace leeway;
@@ -17,14 +18,7 @@ namespace {
 
 template <class S>
 SurveyPlan<S, 8> long_line() {
-  SurveyPlan<S, 8> plan;
-  plan.count = 1;
-  plan.line_count = 1;
-  plan.segments[0].kind = SurveySegment<S>::Kind::line;
-  plan.segments[0].imaging = true;
-  plan.segments[0].line.a = Vector2<S>(S(0), S(0));
-  plan.segments[0].line.b = Vector2<S>(S(5000), S(0));
-  return plan;
+  return test::single_line(S(5000));
 }
 
 // The aircraft (16 m/s, 0.5 s roll lag, coordinated turns) in a 4 m/s wind toward the east,

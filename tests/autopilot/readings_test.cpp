@@ -15,22 +15,11 @@
 #include <catch2/catch.hpp>
 
 #include "leeway/autopilot.hpp"
+#include "single_line.hpp"
 
 using namespace leeway;
 
 namespace {
-
-template <class S>
-SurveyPlan<S, 8> line_north() {
-  SurveyPlan<S, 8> plan;
-  plan.count = 1;
-  plan.line_count = 1;
-  plan.segments[0].kind = SurveySegment<S>::Kind::line;
-  plan.segments[0].imaging = true;
-  plan.segments[0].line.a = Vector2<S>(S(0), S(0));
-  plan.segments[0].line.b = Vector2<S>(S(2000), S(0));
-  return plan;
-}
 
 template <class S>
 AutopilotReadings<S> flying_north() {
@@ -91,7 +80,7 @@ TEMPLATE_TEST_CASE("autopilot step: a fix is carried forward by its computed age
   const std::int64_t ages_us[2] = {0, 300000};
   for (int i = 0; i < 2; ++i) {
     Autopilot<S, 8> ap;
-    REQUIRE(ap.set_mission(line_north<S>()) == Status::ok);
+    REQUIRE(ap.set_mission(test::single_line(S(2000))) == Status::ok);
     AutopilotReadings<S> in = flying_north<S>();
     in.time_us = 7000000;
     in.gnss_time_of_validity_us = in.time_us - ages_us[i];
@@ -108,7 +97,7 @@ TEMPLATE_TEST_CASE("autopilot step: before the first fix it returns not_initiali
                    "[autopilot]", float, double) {
   using S = TestType;
   Autopilot<S, 8> ap;
-  REQUIRE(ap.set_mission(line_north<S>()) == Status::ok);
+  REQUIRE(ap.set_mission(test::single_line(S(2000))) == Status::ok);
   AutopilotReadings<S> in = flying_north<S>();
   in.gnss_valid = false;  // the receiver's first fix is still in its latency
   AutopilotOutput<S> out;
