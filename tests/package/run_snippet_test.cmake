@@ -14,13 +14,7 @@ foreach(v LEEWAY_SOURCE_DIR LEEWAY_BINARY_DIR WORK_DIR GENERATOR CXX_COMPILER MO
 endforeach()
 include("${CMAKE_CURRENT_LIST_DIR}/snippets.cmake")
 
-function(run)
-  execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL 0)
-    string(REPLACE ";" " " cmd "${ARGN}")
-    message(FATAL_ERROR "failed (${rc}): ${cmd}\n${out}\n${err}")
-  endif()
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/run_command.cmake")
 
 file(REMOVE_RECURSE "${WORK_DIR}")
 set(prefix "${WORK_DIR}/prefix")
@@ -72,12 +66,14 @@ if(MODE STREQUAL "docs")
   return()
 endif()
 
-# Self-test: the fixture's expected verdicts, by file and line of the fence.
-set(expected "broken.md:5" "markers.md:11" "markers.md:16" "unclosed.md:3")
+# Self-test: the fixture's expected verdicts, by file and line of the fence and the kind of
+# failure.
+set(expected "broken.md:5: does not compile: \\(line 8\\) error:" "markers.md:11: 'not compiled' without a reason"
+             "markers.md:16: unknown snippet marker" "unclosed.md:3: the fence is never closed")
 set(problems "")
 foreach(e IN LISTS expected)
   set(hits ${failed})
-  list(FILTER hits INCLUDE REGEX "^${e}:")
+  list(FILTER hits INCLUDE REGEX "^${e}")
   if(NOT hits)
     list(APPEND problems "not reported: ${e}")
   endif()
@@ -85,7 +81,7 @@ endforeach()
 foreach(f IN LISTS failed)
   set(known OFF)
   foreach(e IN LISTS expected)
-    if(f MATCHES "^${e}:")
+    if(f MATCHES "^${e}")
       set(known ON)
     endif()
   endforeach()
