@@ -73,3 +73,4 @@ add_test(NAME "package: consumers"
     -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_package_test.cmake)
 set_tests_properties("package: consumers" PROPERTIES LABELS package TIMEOUT 600)
+include(package/tests.cmake)
