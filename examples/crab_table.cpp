@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
       const double heading = leeway::rad_to_deg(leeway::wrap_two_pi(sol.heading)), crab = leeway::rad_to_deg(sol.crab);
       std::string crab_text = format_fixed(crab, 1);
       if (crab_text == "-0.0") crab_text = "0.0";
-      if (crab_text[0] != '-' && crab_text != "0.0") crab_text = "+" + crab_text;
+      if (crab_text[0] != '-' && crab_text != "0.0") crab_text.insert(0, 1, '+');
       md << "| " << format_general(c, 6) << " | " << format_fixed(heading, 1) << " | " << crab_text << " | "
          << format_fixed(sol.ground_speed, 2) << " |\n";
       rows.push_back({format_general(c, 6), "ok", format_fixed(heading, 6), format_fixed(crab, 6),

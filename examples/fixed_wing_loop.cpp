@@ -149,7 +149,8 @@ int main(int argc, char** argv) {
           if (!c.logs.empty()) runs.push_back(PlotRun{c.config.wind, &c.logs.front()});
         }
         if (runs.empty()) continue;
-        const std::string stem = out + "/" + name + "_" + to_string(g) + "_seed" + std::to_string(first_seed);
+        std::string stem = out;
+        stem.append("/").append(name).append("_").append(to_string(g)).append("_seed").append(std::to_string(first_seed));
         const PlotRun* shown = &runs.front();
         for (const auto& r : runs) {
           if (r.wind == kBaselineWindSource) shown = &r;

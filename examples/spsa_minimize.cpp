@@ -167,7 +167,7 @@ int main(int argc, char** argv) {
       std::printf("%s: final |x - x*| per seed\n%10s %12s\n", problem.c_str(), "seed", "|x - x*|");
       double sum = 0;
       for (int k = 0; k < seeds; ++k) {
-        std::printf("%10llu %12.6f\n", static_cast<unsigned long long>(first_seed + static_cast<std::uint64_t>(k)),
+        std::printf("%10llu %12.6f\n", static_cast<unsigned long long>(first_seed) + static_cast<unsigned long long>(k),
                     final_distance[static_cast<std::size_t>(k)]);
         sum += final_distance[static_cast<std::size_t>(k)];
       }

@@ -186,12 +186,14 @@ int write_tables(const std::string& dir, const std::string& stem, const std::str
 
 std::vector<GuidanceLaw> to_guidance(const std::vector<std::string>& names) {
   std::vector<GuidanceLaw> v;
+  v.reserve(names.size());
   for (const auto& n : names) v.push_back(parse_guidance(n));
   return v;
 }
 
 std::vector<WindSource> to_wind(const std::vector<std::string>& names) {
   std::vector<WindSource> v;
+  v.reserve(names.size());
   for (const auto& n : names) v.push_back(parse_wind_source(n));
   return v;
 }

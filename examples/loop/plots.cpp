@@ -80,6 +80,7 @@ const char* wind_source_color(WindSource w) {
 
 double shared_range(const std::vector<std::vector<double>>& panels) {
   std::vector<double> p99;
+  p99.reserve(panels.size());
   for (const auto& v : panels) p99.push_back(percentile_abs(v, 0.99));
   if (p99.empty()) return 1;
   std::sort(p99.begin(), p99.end());

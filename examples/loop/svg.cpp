@@ -126,7 +126,8 @@ void write_svg(const std::string& path, const Figure& fig) {
   for (std::size_t p = 0; p < n_panels; ++p) {
     const Panel& panel = fig.panels[p];
     const double x0 = static_cast<double>(p % columns) * cell_w + left;
-    const double y0 = top + static_cast<double>(p / columns) * row_h + title_h;
+    const std::size_t row = p / columns;  // integer: the panel's row in the grid
+    const double y0 = top + static_cast<double>(row) * row_h + title_h;
     const bool bottom_row = p + columns >= n_panels;
     auto X = [&](double v) { return x0 + (v - xr.lo) / (xr.hi - xr.lo) * pw; };
     auto Y = [&](double v) { return y0 + ph - (v - yr[p].lo) / (yr[p].hi - yr[p].lo) * ph; };

@@ -338,7 +338,7 @@ class Sensors {
   /// once per consumer cycle (e.g. each 10 Hz autopilot step, however many updates ran since),
   /// and each sample is reported fresh exactly once.
   Readings take() noexcept {
-    const Readings r = readings_;
+    Readings r = readings_;
     readings_.gnss.fresh = readings_.airspeed.fresh = readings_.attitude.fresh = readings_.baro.fresh = false;
     return r;
   }
