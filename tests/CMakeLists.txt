@@ -15,9 +15,9 @@ set_source_files_properties(support/test_data.cpp PROPERTIES
   COMPILE_DEFINITIONS "LEEWAY_DATA_DIR_DEFAULT=\"${LEEWAY_DATA_DIR}\"")
 target_include_directories(leeway_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(leeway_test_support PUBLIC leeway::dev Catch2::Catch2)
-# Catch2's own main (std::regex inlined from libstdc++) trips GCC 12's -Wmaybe-uninitialized
-# false positive under the sanitizers; that translation unit holds no leeway code.
-set_source_files_properties(support/catch_main.cpp PROPERTIES COMPILE_OPTIONS "-Wno-maybe-uninitialized")
+# Catch2's own main holds no leeway code: built without optimization or sanitizers (it was the
+# slowest translation unit of the sanitizer build, 40 s of CPU, to check Catch2 itself).
+set_source_files_properties(support/catch_main.cpp PROPERTIES COMPILE_OPTIONS "-O0;-fno-sanitize=all")
 # Every translation unit of a test executable sees the same Eigen configuration.
 target_compile_options(leeway_test_support PUBLIC
   "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/support/eigen_test_config.hpp")

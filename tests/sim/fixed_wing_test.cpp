@@ -24,7 +24,9 @@ constexpr S tol_rel() {
 // Circumradius and centre of three points of the horizontal plane.
 template <class S>
 void circle_through(const Vector2<S>& a, const Vector2<S>& b, const Vector2<S>& c, Vector2<S>& centre, S& radius) {
-  const double ax = a(0), ay = a(1), bx = b(0), by = b(1), cx = c(0), cy = c(1);
+  // In double whatever S is (the points are exact in double).
+  const double ax = static_cast<double>(a(0)), ay = static_cast<double>(a(1)), bx = static_cast<double>(b(0)),
+               by = static_cast<double>(b(1)), cx = static_cast<double>(c(0)), cy = static_cast<double>(c(1));
   const double d = 2 * (ax * (by - cy) + bx * (cy - ay) + cx * (ay - by));
   const double ux = ((ax * ax + ay * ay) * (by - cy) + (bx * bx + by * by) * (cy - ay) + (cx * cx + cy * cy) * (ay - by)) / d;
   const double uy = ((ax * ax + ay * ay) * (cx - bx) + (bx * bx + by * by) * (ax - cx) + (cx * cx + cy * cy) * (bx - ax)) / d;
