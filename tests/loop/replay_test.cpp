@@ -115,7 +115,6 @@ TEST_CASE("files without an airspeed sensor are recognized", "[replay]") {
 }
 
 TEST_CASE("CSV errors name the file, the column or the value", "[replay]") {
-  LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
   const std::string d = out_dir("csv_errors");
   CHECK_THROWS_WITH(CsvTable::read(d + "/nothere.csv"), Catch::Contains("nothere.csv") && Catch::Contains("cannot open"));
   {
