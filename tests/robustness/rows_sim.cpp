@@ -1,6 +1,5 @@
 // Bad-input rows of the sim layer (the plant: Dryden turbulence, fixed-wing model, wind field,
-// sensors, the plant that composes them). Its headers are the fault helper's: what the table
-// shows is recorded, defects are listed for the owner.
+// sensors, the plant that composes them).
 #include "leeway/sim/dryden.hpp"
 #include "leeway/sim/fixed_wing.hpp"
 #include "leeway/sim/plant.hpp"

@@ -25,21 +25,6 @@ namespace {
 using rb::Cell;
 using rb::RowResult;
 
-// Headers whose defects are recorded for their owners, not fixed here.
-const std::map<std::string, std::string>& owners() {
-  static const std::map<std::string, std::string> o = {
-      {"guidance/npfg.hpp", "the lead"},
-      {"optim/spsa.hpp", "the fuzz helper"},
-      {"autopilot/autopilot.hpp", "the fault helper"},
-      {"sim/dryden.hpp", "the fault helper"},
-      {"sim/fixed_wing.hpp", "the fault helper"},
-      {"sim/plant.hpp", "the fault helper"},
-      {"sim/sensors.hpp", "the fault helper"},
-      {"sim/wind_field.hpp", "the fault helper"},
-  };
-  return o;
-}
-
 std::string join(const std::vector<std::string>& v, const char* sep) {
   std::string s;
   for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
@@ -48,8 +33,6 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
 
 struct Defect {
   std::string layer, entry, column, header, what;
-  bool open_for_owner = false;
-  std::string owner;
 };
 
 std::string render(const rb::Table& table, std::vector<Defect>& defects) {
@@ -70,8 +53,8 @@ std::string render(const rb::Table& table, std::vector<Defect>& defects) {
         "  input gives;\n"
         "- an `ok` is expected only where the input is legitimately fine (marked `ok` in the table,\n"
         "  with the state checked finite), and nothing allocates.\n\n"
-        "A violated check is a defect, marked **D*n*** in its cell and listed under the tables; defects\n"
-        "in headers owned by someone else are recorded there as open, every other one fails the test.\n\n"
+        "A violated check is a defect, marked **D*n*** in its cell and listed under the tables; every\n"
+        "defect fails the test.\n\n"
         "Regenerate after a deliberate change of behaviour (the test fails on any difference and prints\n"
         "the first differing line and where the regenerated file is):\n\n"
         "```\n"
@@ -122,13 +105,7 @@ std::string render(const rb::Table& table, std::vector<Defect>& defects) {
             if (!pf.empty()) what += "float: " + pf;
             if (!pd.empty()) what += std::string(what.empty() ? "" : "; ") + "double: " + pd;
           }
-          Defect df{e->f.layer, e->f.entry, rb::col_header(c), e->f.header, what, false, ""};
-          const auto o = owners().find(e->f.header);
-          if (o != owners().end()) {
-            df.open_for_owner = true;
-            df.owner = o->second;
-          }
-          defects.push_back(df);
+          defects.push_back(Defect{e->f.layer, e->f.entry, rb::col_header(c), e->f.header, what});
           text += " **D" + std::to_string(defects.size()) + "**";
         }
         md << " " << text << " |";
@@ -146,7 +123,7 @@ std::string render(const rb::Table& table, std::vector<Defect>& defects) {
   for (size_t i = 0; i < defects.size(); ++i) {
     const Defect& d = defects[i];
     md << "- **D" << i + 1 << "** `" << d.entry << "` (include/leeway/" << d.header << ") x " << d.column << ": "
-       << d.what << (d.open_for_owner ? " (open, for " + d.owner + ")" : " (unexpected)") << "\n";
+       << d.what << "\n";
   }
   return md.str();
 }
@@ -188,10 +165,9 @@ TEST_CASE("bad-input table: every entry point x input class, float and double", 
     WARN("wrote " << LEEWAY_ROBUSTNESS_DOC);
   }
 
-  // Defects in headers this layer's owner fixes fail the test; the others are listed as open.
+  // Every defect fails the test.
   for (const Defect& d : defects) {
-    INFO(d.entry << " (" << d.header << ") x " << d.column << ": " << d.what);
-    CHECK(d.open_for_owner);
+    FAIL_CHECK(d.entry << " (" << d.header << ") x " << d.column << ": " << d.what);
   }
 
   const std::string committed = read_file(LEEWAY_ROBUSTNESS_DOC);
