@@ -407,7 +407,7 @@ RowResult pf_update_gnss_row() {
       .run();
 }
 
-// ---- autopilot: Autopilot (autopilot/autopilot.hpp: the fault helper's)
+// ---- autopilot: Autopilot (autopilot/autopilot.hpp)
 
 template <class S>
 using Ap = Autopilot<S, 16>;

@@ -487,7 +487,7 @@ RowResult vf_orbit() {
   return vf_update_row<S, true>();
 }
 
-// ---- NPFG (guidance/npfg.hpp: the lead's)
+// ---- NPFG (guidance/npfg.hpp)
 
 template <class S>
 Observed npfg_out(const NpfgOutput<S>& o) {
