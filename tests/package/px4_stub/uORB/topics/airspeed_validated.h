@@ -1,4 +1,4 @@
-// Stub of uORB topic airspeed_validated (msg/AirspeedValidated.msg), the fields docs/px4.md uses.
+// Stub of uORB topic airspeed_validated (msg/AirspeedValidated.msg, PX4 v1.14), the fields docs/px4.md uses.
 #pragma once
 #include <cstdint>
 
@@ -13,6 +13,5 @@ struct airspeed_validated_s {
   float true_ground_minus_wind_m_s;
   bool airspeed_sensor_measurement_valid;
   std::int8_t selected_airspeed_index;  ///< -1 disabled, 0 ground minus wind (synthetic), 1-3 sensors
-  std::int8_t airspeed_source;          ///< as docs/px4.md names it (newer PX4)
 };
 ORB_DECLARE(airspeed_validated);
