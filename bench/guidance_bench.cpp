@@ -1,6 +1,9 @@
 // Guidance laws, one call each (line and orbit), float and double. Guides: PX4 ECL L1
 // navigate_waypoints about 730 instructions per call, PX4 v1.14 NPFG guideToPath about 680
 // (line) / 740 (orbit); targets at most 0.8x (584; 544 / 592).
+#include <algorithm>
+#include <cmath>
+
 #include "leeway/guidance.hpp"
 #include "support/bench_support.hpp"
 
@@ -162,6 +165,101 @@ LEEWAY_BENCH_TEMPLATE(BM_npfg_path_point_line, float);
 LEEWAY_BENCH_TEMPLATE(BM_npfg_path_point_line, double);
 LEEWAY_BENCH_TEMPLATE(BM_npfg_path_point_orbit, float);
 LEEWAY_BENCH_TEMPLATE(BM_npfg_path_point_orbit, double);
+
+// Random inputs: 256 cases cycled (frozen seed), so that branches and the period adaptation vary
+// from call to call as in flight, not one fixed point. Air velocity 8-25 m/s, wind up to 0.8 x the
+// airspeed in any direction, cross-track up to 300 m, orbit radii 30-400 m.
+template <class S>
+struct RandomGuidanceCases {
+  static constexpr int kCount = 256;
+  leeway::PathPoint<S> pp[kCount];
+  leeway::Vector2<S> pos[kCount], vg[kCount], wind[kCount];
+  leeway::LinePath<S> line[kCount];
+  leeway::OrbitPath<S> orbit[kCount];
+  explicit RandomGuidanceCases(bool orbits) {
+    unsigned state = 12345u;
+    auto uniform = [&state](double lo, double hi) {
+      state = state * 1664525u + 1013904223u;
+      return lo + (hi - lo) * (double(state >> 8) / double(1u << 24));
+    };
+    for (int i = 0; i < kCount; ++i) {
+      const double chi = uniform(-3.14159, 3.14159), va = uniform(8, 25), psi = chi + uniform(-0.5, 0.5);
+      const double ws = uniform(0, 0.8) * va, wd = uniform(-3.14159, 3.14159), e = uniform(-300, 300);
+      wind[i] = leeway::Vector2<S>(S(ws * std::cos(wd)), S(ws * std::sin(wd)));
+      vg[i] = leeway::Vector2<S>(S(va * std::cos(psi)), S(va * std::sin(psi))) + wind[i];
+      if (orbits) {
+        const double r = uniform(30, 400), at = uniform(-3.14159, 3.14159), d = std::max(1.0, r + e);
+        orbit[i].center = leeway::Vector2<S>(S(uniform(-200, 200)), S(uniform(-200, 200)));
+        orbit[i].radius = S(r);
+        orbit[i].direction = uniform(0, 1) < 0.5 ? -1 : 1;
+        pos[i] = orbit[i].center + leeway::Vector2<S>(S(d * std::cos(at)), S(d * std::sin(at)));
+        (void)orbit[i].evaluate_local(pos[i], pp[i]);
+      } else {
+        const double len = uniform(100, 2000), s = uniform(-500, 1500);
+        line[i].a = leeway::Vector2<S>(S(uniform(-500, 500)), S(uniform(-500, 500)));
+        const leeway::Vector2<S> t(S(std::cos(chi)), S(std::sin(chi)));
+        line[i].b = line[i].a + S(len) * t;
+        pos[i] = line[i].a + S(s) * t + S(e) * leeway::Vector2<S>(-t(1), t(0));
+        (void)line[i].evaluate(pos[i], pp[i]);
+      }
+    }
+  }
+};
+
+template <class S, bool orbit>
+void npfg_random(benchmark::State& state) {
+  leeway::Npfg<S> npfg;
+  const RandomGuidanceCases<S> cases(orbit);
+  leeway::NpfgOutput<S> out;
+  int i = 0;
+  for (auto _ : state) {
+    const leeway::Vector2<S> air = cases.vg[i] - cases.wind[i];
+    const leeway::Status s = npfg.update(cases.pp[i], cases.vg[i], leeway::fast_atan2(air(1), air(0)), air.norm(),
+                                         cases.wind[i], true, out);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out);
+    i = (i + 1) & (RandomGuidanceCases<S>::kCount - 1);
+  }
+}
+template <class S>
+void BM_npfg_random_line(benchmark::State& state) {
+  npfg_random<S, false>(state);
+}
+template <class S>
+void BM_npfg_random_orbit(benchmark::State& state) {
+  npfg_random<S, true>(state);
+}
+LEEWAY_BENCH_TEMPLATE(BM_npfg_random_line, float);
+LEEWAY_BENCH_TEMPLATE(BM_npfg_random_line, double);
+LEEWAY_BENCH_TEMPLATE(BM_npfg_random_orbit, float);
+LEEWAY_BENCH_TEMPLATE(BM_npfg_random_orbit, double);
+
+template <class S, bool orbit>
+void l1_random(benchmark::State& state) {
+  leeway::L1Guidance<S> l1;
+  const RandomGuidanceCases<S> cases(orbit);
+  leeway::L1Output<S> out;
+  int i = 0;
+  for (auto _ : state) {
+    const leeway::Status s = orbit ? l1.update_orbit(cases.pos[i], cases.vg[i], cases.orbit[i], S(0.1), out)
+                                   : l1.update_line(cases.pos[i], cases.vg[i], cases.line[i], S(0.1), out);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(out);
+    i = (i + 1) & (RandomGuidanceCases<S>::kCount - 1);
+  }
+}
+template <class S>
+void BM_l1_random_line(benchmark::State& state) {
+  l1_random<S, false>(state);
+}
+template <class S>
+void BM_l1_random_orbit(benchmark::State& state) {
+  l1_random<S, true>(state);
+}
+LEEWAY_BENCH_TEMPLATE(BM_l1_random_line, float);
+LEEWAY_BENCH_TEMPLATE(BM_l1_random_line, double);
+LEEWAY_BENCH_TEMPLATE(BM_l1_random_orbit, float);
+LEEWAY_BENCH_TEMPLATE(BM_l1_random_orbit, double);
 
 template <class S>
 void BM_route_update(benchmark::State& state) {
