@@ -1,7 +1,7 @@
 // Fuzz harness: L1Guidance (guidance/l1_guidance.hpp), lines and orbits. Bytes -> parameters
 // (invalid ones must be refused and the old ones kept), then a sequence of steps with decoded
 // positions, velocities, paths and time steps. Asserts: the integrator stays finite and within
-// its limit; on ok every output is finite; a rejected step changes neither the integrator nor
+// its limit; on ok every output is finite and the L1 direction a unit vector; a rejected step changes neither the integrator nor
 // the output.
 #include "guidance_fuzz.hpp"
 #include "leeway/guidance/l1_guidance.hpp"
@@ -25,6 +25,8 @@ void run(leeway::fuzz::Input& in) {
       p.xtrack_i_limit = in.scalar<S>(S(0.2));
       p.min_l1_distance = in.scalar<S>(S(1));
       p.max_dt = in.scalar<S>(S(1));
+      p.max_capture_angle = in.scalar<S>(S(2));
+      p.past_end = static_cast<L1PastEnd>(in.range(0, 2));  // 2: invalid, rejected
       const typename L1Guidance<S>::Params before = g.params();
       const Status st = set_params_checked(g, p);
       if (st != Status::ok) LEEWAY_FUZZ_CHECK(same_bits(g.params().period, before.period));
@@ -54,6 +56,7 @@ void run(leeway::fuzz::Input& in) {
                       std::isfinite(out.cross_track));
     LEEWAY_FUZZ_CHECK(std::abs(out.eta) <= half_pi<S>);
     LEEWAY_FUZZ_CHECK(out.l1_distance > S(0));
+    LEEWAY_FUZZ_CHECK(std::abs(out.nav_direction.norm() - S(1)) < S(1e-3f));
   }
 }
 

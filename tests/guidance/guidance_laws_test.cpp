@@ -203,6 +203,71 @@ TEMPLATE_TEST_CASE("L1 known answer and rejections", "[guidance][l1]", float, do
   CHECK(double(o.lateral_accel) == Approx(400.0 / 150.0).epsilon(1e-5));
 }
 
+TEMPLATE_TEST_CASE("L1 options: wrong-way loiter clamp, past the end, capture angle", "[guidance][l1]", float,
+                   double) {
+  using S = TestType;
+  using V = Vector2<S>;
+  L1Guidance<S> l1;
+  L1Output<S> o;
+  // Clockwise orbit of 150 m, 50 m inside it north of the centre, flying west (against the
+  // orbit) at 20 m/s: the PD term (-50 m x (2 pi / 17)^2 = -6.83 m/s^2, no radial velocity)
+  // would turn left, further the wrong way; clamped to 0, the centripetal term alone remains,
+  // V_t^2 / max(r / 2, distance) = 400 / 100 = 4 m/s^2 to the right.
+  REQUIRE_NO_ALLOCATION(
+      { REQUIRE(l1.update_orbit(V(S(100), S(0)), V(S(0), S(-20)), orbit150<S>(1), S(0.1), o) == Status::ok); });
+  CHECK(o.orbit_captured);
+  CHECK(double(o.lateral_accel) == Approx(4.0).epsilon(1e-5));
+  CHECK(double(o.nav_direction(0)) == Approx(-1.0).epsilon(1e-6));  // toward the centre
+  // Flying east (with the orbit) there, the PD term is not clamped: -6.83 + 4.
+  REQUIRE(l1.update_orbit(V(S(100), S(0)), V(S(0), S(20)), orbit150<S>(1), S(0.1), o) == Status::ok);
+  const double omega = 2.0 * 3.14159265358979 / 17.0;
+  CHECK(double(o.lateral_accel) == Approx(-50.0 * omega * omega + 4.0).epsilon(1e-5));
+
+  // 100 m right of the northbound line, flying north at 20 m/s: L1 = 81.17 m, |e| / L1 > 0.7071.
+  // Default (ArduPlane) eta_1 = -45 deg: a = 2.25 x 400 / L1 x sin(-45 deg) = -7.84 m/s^2, L1
+  // point 45 deg left; at 90 deg (ECL) eta_1 = -90 deg: a = -11.09 m/s^2, L1 point due west.
+  const double l1d = 0.75 * 17.0 * 20.0 / 3.14159265358979;
+  REQUIRE(l1.update_line(V(S(500), S(100)), V(S(20), S(0)), north_line<S>(), S(0.1), o) == Status::ok);
+  CHECK(double(o.lateral_accel) == Approx(-2.25 * 400.0 / l1d * std::sqrt(0.5)).epsilon(1e-5));
+  CHECK(double(o.nav_direction(0)) == Approx(std::sqrt(0.5)).epsilon(1e-5));
+  CHECK(double(o.nav_direction(1)) == Approx(-std::sqrt(0.5)).epsilon(1e-5));
+  typename L1Guidance<S>::Params p;
+  p.max_capture_angle = half_pi<S>;
+  REQUIRE(l1.set_params(p) == Status::ok);
+  REQUIRE(l1.update_line(V(S(500), S(100)), V(S(20), S(0)), north_line<S>(), S(0.1), o) == Status::ok);
+  CHECK(double(o.lateral_accel) == Approx(-2.25 * 400.0 / l1d).epsilon(1e-5));
+  CHECK(double(o.nav_direction(0)) == Approx(0.0).margin(1e-6));
+  CHECK(double(o.nav_direction(1)) == Approx(-1.0).epsilon(1e-6));
+
+  // 100 m past B = (1000, 0), 10 m right, flying north: by default the line goes on (eta_1 of
+  // 10 m, a = 2.25 x 400 / L1 x (-10 / L1)); with turn_back, B is behind: eta clamps to -90 deg,
+  // a hard left, the L1 point is B.
+  p = typename L1Guidance<S>::Params{};
+  REQUIRE(l1.set_params(p) == Status::ok);
+  REQUIRE(l1.update_line(V(S(1100), S(10)), V(S(20), S(0)), north_line<S>(), S(0.1), o) == Status::ok);
+  CHECK(double(o.lateral_accel) == Approx(2.25 * 400.0 / l1d * (-10.0 / l1d)).epsilon(1e-5));
+  p.past_end = L1PastEnd::turn_back;
+  REQUIRE(l1.set_params(p) == Status::ok);
+  REQUIRE(l1.update_line(V(S(1100), S(10)), V(S(20), S(0)), north_line<S>(), S(0.1), o) == Status::ok);
+  CHECK(double(o.eta) == Approx(-1.5707963).epsilon(1e-6));
+  CHECK(double(o.lateral_accel) == Approx(-2.25 * 400.0 / l1d).epsilon(1e-5));
+  CHECK(double(o.nav_direction(0)) == Approx(-100.0 / std::sqrt(10100.0)).epsilon(1e-5));
+  CHECK(double(o.nav_direction(1)) == Approx(-10.0 / std::sqrt(10100.0)).epsilon(1e-5));
+  // Before B (100 m short) the line is followed with either option.
+  REQUIRE(l1.update_line(V(S(900), S(10)), V(S(20), S(0)), north_line<S>(), S(0.1), o) == Status::ok);
+  CHECK(double(o.lateral_accel) == Approx(2.25 * 400.0 / l1d * (-10.0 / l1d)).epsilon(1e-5));
+
+  // Out-of-range options are refused, the old parameters kept.
+  p.max_capture_angle = S(0);
+  CHECK(l1.set_params(p) == Status::invalid_params);
+  p.max_capture_angle = S(1.6);
+  CHECK(l1.set_params(p) == Status::invalid_params);
+  p.max_capture_angle = S(0.5);
+  p.past_end = static_cast<L1PastEnd>(2);
+  CHECK(l1.set_params(p) == Status::invalid_params);
+  CHECK(l1.params().past_end == L1PastEnd::turn_back);
+}
+
 TEMPLATE_TEST_CASE("vector field known answers and rejections", "[guidance][vector_field]", float, double) {
   using S = TestType;
   using V = Vector2<S>;
