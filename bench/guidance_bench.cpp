@@ -1,6 +1,6 @@
-// Guidance laws, one call each (line and orbit), float and double. Guides: PX4 ECL L1
-// navigate_waypoints about 730 instructions per call, PX4 v1.14 NPFG guideToPath about 680
-// (line) / 740 (orbit); targets at most 0.8x (584; 544 / 592).
+// Guidance laws, one call each (line and orbit), float and double, at fixed inputs and on 256
+// random cases. No PX4 code is built here: docs/benchmarks.md says where the PX4 figures it
+// compares with come from.
 #include <algorithm>
 #include <cmath>
 
@@ -106,7 +106,7 @@ void BM_npfg_line(benchmark::State& state) {
   leeway::NpfgOutput<S> out;
   for (auto _ : state) {
     benchmark::DoNotOptimize(p);
-    const leeway::Status s = npfg.update_line(p, v, S(0.6), S(16), line, wind, true, out);
+    const leeway::Status s = npfg.update_line(p, v, wind, line, out);
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(out);
   }
@@ -124,7 +124,7 @@ void BM_npfg_orbit(benchmark::State& state) {
   leeway::NpfgOutput<S> out;
   for (auto _ : state) {
     benchmark::DoNotOptimize(p);
-    const leeway::Status s = npfg.update_orbit(p, v, S(1.5), S(16), orbit, wind, true, out);
+    const leeway::Status s = npfg.update_orbit(p, v, wind, orbit, out);
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(out);
   }
@@ -148,7 +148,7 @@ void npfg_from_path_point(benchmark::State& state) {
   leeway::NpfgOutput<S> out;
   for (auto _ : state) {
     benchmark::DoNotOptimize(pp);
-    const leeway::Status s = npfg.update(pp, v, S(0.6), S(16), wind, true, out);
+    const leeway::Status s = npfg.update(pp, v, wind, out);
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(out);
   }
@@ -213,9 +213,7 @@ void npfg_random(benchmark::State& state) {
   leeway::NpfgOutput<S> out;
   int i = 0;
   for (auto _ : state) {
-    const leeway::Vector2<S> air = cases.vg[i] - cases.wind[i];
-    const leeway::Status s = npfg.update(cases.pp[i], cases.vg[i], leeway::fast_atan2(air(1), air(0)), air.norm(),
-                                         cases.wind[i], true, out);
+    const leeway::Status s = npfg.update(cases.pp[i], cases.vg[i], cases.wind[i], out);
     benchmark::DoNotOptimize(s);
     benchmark::DoNotOptimize(out);
     i = (i + 1) & (RandomGuidanceCases<S>::kCount - 1);

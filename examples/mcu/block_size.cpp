@@ -115,7 +115,7 @@ struct NpfgBlock {
   NpfgOutput<S> out;
   bool step(const AutopilotReadings<S>& in) {
     return npfg.update_line(Vector2<S>(in.gnss_position.head<2>()), Vector2<S>(in.gnss_velocity.head<2>()),
-                            in.attitude.yaw, in.airspeed, line, Vector2<S>(S(3), S(-2)), true, out) == Status::ok;
+                            Vector2<S>(S(3), S(-2)), line, out) == Status::ok;
   }
   // A unit air direction and a roll within the limit map to the wind for the caller's check.
   Vector2<S> result() const {

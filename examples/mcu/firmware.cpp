@@ -39,8 +39,7 @@ extern "C" __attribute__((noinline)) leeway::Status leeway_step_tracker(leeway::
 extern "C" __attribute__((noinline)) leeway::Status leeway_step_npfg(const leeway::Npfg<S>& g, const leeway::Vector2<S>& p,
                                                                     const leeway::LinePath<S>& line,
                                                                     leeway::NpfgOutput<S>& out) {
-  return g.update_line(p, leeway::Vector2<S>(S(15), S(1)), S(0.05), S(16), line, leeway::Vector2<S>(S(1), S(2)), true,
-                       out);
+  return g.update_line(p, leeway::Vector2<S>(S(15), S(1)), leeway::Vector2<S>(S(1), S(2)), line, out);
 }
 extern "C" __attribute__((noinline)) leeway::Status leeway_step_position_filter(leeway::PositionFilter<S>& f,
                                                                                const leeway::Vector2<S>& p) {

@@ -58,6 +58,7 @@ void run(leeway::fuzz::Input& in) {
       p.airspeed_max = in.scalar<S>(S(40));
       p.min_ground_speed = in.scalar<S>(S(10));
       p.airspeed_buffer = in.scalar<S>(S(3));
+      p.gain_period = static_cast<NpfgGainPeriod>(in.range(0, 2));  // 2: invalid, rejected
       (void)set_params_checked(g, p);
       continue;
     }
@@ -83,9 +84,6 @@ void run(leeway::fuzz::Input& in) {
     }
     const Vector2<S> p = in.matrix<Vector2<S>>(S(1000));
     const Vector2<S> vg = in.matrix<Vector2<S>>(S(30));
-    const S heading = in.scalar<S>(S(4));
-    const S airspeed = in.scalar<S>(S(30));
-    const bool wind_valid = in.boolean();
     NpfgOutput<S> out;
     out.roll_setpoint = S(12345);
     Status st;
@@ -103,18 +101,18 @@ void run(leeway::fuzz::Input& in) {
     }
     if (op == 4) {
       const PathPoint<S> pp = decode_path_point<S>(in);
-      st = g.update(pp, vg, heading, airspeed, wind, wind_valid, out);
+      st = g.update(pp, vg, wind, out);
     } else if (op == 5 || op == 6) {
-      st = g.update_line(p, vg, heading, airspeed, decode_line<S>(in), wind, wind_valid, out);
+      st = g.update_line(p, vg, wind, decode_line<S>(in), out);
     } else {
-      st = g.update_orbit(p, vg, heading, airspeed, decode_orbit<S>(in), wind, wind_valid, out);
+      st = g.update_orbit(p, vg, wind, decode_orbit<S>(in), out);
     }
     if (st != Status::ok) {
       LEEWAY_FUZZ_CHECK(out.roll_setpoint == S(12345));
       continue;
     }
     check_course(out.course);
-    if (wind_valid) check_heading(out.heading, g.params());
+    check_heading(out.heading, g.params());
     LEEWAY_FUZZ_CHECK(std::isfinite(out.lateral_accel));
     LEEWAY_FUZZ_CHECK(std::abs(out.roll_setpoint) <= g.params().roll_limit);
   }

@@ -85,11 +85,11 @@ struct NpfgRun {
 };
 
 /// Flies NPFG (roll through RollSetpoint, the plane's airspeed following the reference) on a
-/// line or an orbit; the guidance gets `wind_estimate` (and `wind_valid`), the plane flies in
+/// line or an orbit; the guidance gets `wind_estimate` (zero: no estimate), the plane flies in
 /// its own `wind`.
 template <class S, bool Orbit>
 inline NpfgRun fly_npfg(KinematicPlane p, const LinePath<S>& line, const OrbitPath<S>& orbit,
-                        const Vector2<double>& wind_estimate, bool wind_valid, double T, double band,
+                        const Vector2<double>& wind_estimate, double T, double band,
                         const typename Npfg<S>::Params& params = typename Npfg<S>::Params{}, double dt = 0.02) {
   using V = Vector2<S>;
   Npfg<S> npfg;
@@ -110,10 +110,8 @@ inline NpfgRun fly_npfg(KinematicPlane p, const LinePath<S>& line, const OrbitPa
     const V pos = p.position().cast<S>();
     const V vel = p.ground_velocity().cast<S>();
     NpfgOutput<S> o;
-    const Status s = Orbit ? npfg.update_orbit(pos, vel, S(p.heading), S(p.airspeed), orbit, wind_estimate.cast<S>(),
-                                               wind_valid, o)
-                           : npfg.update_line(pos, vel, S(p.heading), S(p.airspeed), line, wind_estimate.cast<S>(),
-                                              wind_valid, o);
+    const Status s = Orbit ? npfg.update_orbit(pos, vel, wind_estimate.cast<S>(), orbit, o)
+                           : npfg.update_line(pos, vel, wind_estimate.cast<S>(), line, o);
     S roll_cmd = S(0);
     if (s != Status::ok || roll.from_roll(o.roll_setpoint, S(dt), roll_cmd) != Status::ok) {
       run.m = failed(tr);

@@ -103,6 +103,25 @@ TEMPLATE_TEST_CASE("NPFG known answers: bound, look-ahead, triangle, heading loo
     // Curvature feed-forward on the circle: V_a x (1 + w_along / V_a) x V_g,tangent / r
     // = 20 x 1.75 x 35 / 30 = 40.83 m/s^2 (the ground-relative centripetal V_g^2 / r).
     CHECK(double(c.lateral_accel_ff) == Approx(35.0 * 35.0 / 30.0).epsilon(1e-4));
+    // The heading loop's gain: 4 pi damping / NPFG_PERIOD by default (the newer split), over
+    // the adapted period with gain_period adapted (v1.14): the feedback part scales by
+    // 30 / 13.19. Air velocity (3, 20), 8.5 deg left of the tangent.
+    q.roll_time_constant = S(0.5);
+    q.period = S(30);
+    REQUIRE(npfg.set_params(q) == Status::ok);
+    NpfgOutput<S> nominal, adapted;
+    REQUIRE(npfg.update(op, V(S(3), S(35)), V(S(0), S(15)), nominal) == Status::ok);
+    q.gain_period = NpfgGainPeriod::adapted;
+    REQUIRE(npfg.set_params(q) == Status::ok);
+    REQUIRE(npfg.update(op, V(S(3), S(35)), V(S(0), S(15)), adapted) == Status::ok);
+    const double fb_nominal = double(nominal.lateral_accel - nominal.course.lateral_accel_ff);
+    const double fb_adapted = double(adapted.lateral_accel - adapted.course.lateral_accel_ff);
+    // On the track, the reference east: (4 pi 0.7 / 30) x (air x east) = 0.2932 x 3 (right).
+    CHECK(fb_nominal == Approx(4.0 * 3.14159265358979 * 0.7 / 30.0 * 3.0).epsilon(1e-4));
+    CHECK(fb_adapted == Approx(fb_nominal * 30.0 / double(adapted.course.adapted_period)).epsilon(1e-4));
+    CHECK(double(adapted.course.adapted_period) == Approx(4.0 * 3.14159265358979 * 0.7 / (20.0 / 30.0)).epsilon(2e-2));
+    q.gain_period = static_cast<NpfgGainPeriod>(2);
+    CHECK(npfg.set_params(q) == Status::invalid_params);
     REQUIRE(npfg.set_params(typename Npfg<S>::Params{}) == Status::ok);
   }
 
@@ -134,17 +153,17 @@ TEMPLATE_TEST_CASE("NPFG known answers: bound, look-ahead, triangle, heading loo
   NpfgOutput<S> o;
   o.lateral_accel = S(7);
   const S nan = std::numeric_limits<S>::quiet_NaN();
-  CHECK(npfg.update_line(V(S(0), S(0)), V(nan, S(0)), S(0), S(15), north_line<S>(), V(S(0), S(0)), true, o) ==
+  CHECK(npfg.update_line(V(S(0), S(0)), V(nan, S(0)), V(S(0), S(0)), north_line<S>(), o) ==
         Status::rejected_non_finite);
-  CHECK(npfg.update_line(V(S(0), S(0)), V(S(15), S(0)), S(0), S(0), north_line<S>(), V(S(0), S(0)), true, o) ==
-        Status::rejected_out_of_range);
-  CHECK(npfg.update_orbit(V(S(0), S(0)), V(S(15), S(0)), S(0), S(15), orbit150<S>(), V(S(0), S(0)), true, o) ==
+  CHECK(npfg.update_line(V(S(0), S(0)), V(S(15), S(0)), V(S(0), nan), north_line<S>(), o) ==
+        Status::rejected_non_finite);
+  CHECK(npfg.update_orbit(V(S(0), S(0)), V(S(15), S(0)), V(S(0), S(0)), orbit150<S>(), o) ==
         Status::degenerate_geometry);
-  CHECK(npfg.update_line(V(S(0), S(0)), V(S(0), S(0)), S(0), S(15), north_line<S>(), V(S(0), S(0)), false, o) ==
-        Status::rejected_out_of_range);  // fallback needs a ground course
-  CHECK(npfg.update_line(V(S(0), S(0)), V(S(0), S(0)), S(0), S(15), north_line<S>(), V(S(0), S(0)), true, o) ==
-        Status::rejected_out_of_range);  // a zero wind is no estimate: the same fallback
   CHECK(o.lateral_accel == S(7));
+  // No air velocity (ground velocity = wind): the heading loop has nothing to turn, a = 0 on a
+  // line (PX4: the error term is the cross product with the air velocity).
+  REQUIRE(npfg.update_line(V(S(0), S(30)), V(S(3), S(-4)), V(S(3), S(-4)), north_line<S>(), o) == Status::ok);
+  CHECK(o.lateral_accel == S(0));
   p.damping = S(1.5);
   CHECK(npfg.set_params(p) == Status::invalid_params);
   p.damping = S(0.7);
@@ -196,20 +215,21 @@ TEMPLATE_TEST_CASE("NPFG update accepts inputs up to kInputLimit and names the c
   pp.tangent = V(S(1), S(0));
   pp.cross_track = S(-9e5f);  // 900 km off: still within 1e6 with the other inputs
   leeway::NpfgOutput<S> o;
-  REQUIRE_NO_ALLOCATION({ REQUIRE(npfg.update(pp, V(S(15), S(0)), S(0), S(15), V(S(3), S(-4)), true, o) == Status::ok); });
+  // Ground velocity (18, -4) in the wind (3, -4): air velocity 15 m/s along the track.
+  REQUIRE_NO_ALLOCATION({ REQUIRE(npfg.update(pp, V(S(18), S(-4)), V(S(3), S(-4)), o) == Status::ok); });
   CHECK(std::isfinite(o.roll_setpoint));
-  // Far left of the track, heading along it: a 90 deg turn to the right, at the roll limit
-  // (4 pi 0.7 / 10 x 15 = 13.2 m/s^2 asks for 53 deg).
+  // Far left of the track, heading along it: a 90 deg turn to the right less the 0.2 rad crab
+  // into the wind, at the roll limit (4 pi 0.7 / 10 x 15 x 0.98 = 12.9 m/s^2 asks for 53 deg).
   CHECK(o.roll_setpoint == Approx(npfg.params().roll_limit));
   o.roll_setpoint = S(7);
   pp.cross_track = S(1.1e6f);
-  CHECK(npfg.update(pp, V(S(15), S(0)), S(0), S(15), V(S(3), S(-4)), true, o) == Status::rejected_out_of_range);
+  CHECK(npfg.update(pp, V(S(15), S(0)), V(S(3), S(-4)), o) == Status::rejected_out_of_range);
   pp.cross_track = S(10);
-  CHECK(npfg.update(pp, V(S(15), S(0)), S(0), S(15), V(S(7e5f), S(-8e5f)), true, o) ==
+  CHECK(npfg.update(pp, V(S(15), S(0)), V(S(7e5f), S(-8e5f)), o) ==
         Status::rejected_out_of_range);  // each below 1e6, their root sum of squares above
-  CHECK(npfg.update(pp, V(S(15), S(0)), std::numeric_limits<S>::quiet_NaN(), S(15), V(S(3), S(-4)), true, o) ==
+  CHECK(npfg.update(pp, V(std::numeric_limits<S>::quiet_NaN(), S(0)), V(S(3), S(-4)), o) ==
         Status::rejected_non_finite);
-  CHECK(npfg.update(pp, V(S(15), S(0)), S(0), std::numeric_limits<S>::infinity(), V(S(3), S(-4)), true, o) ==
+  CHECK(npfg.update(pp, V(S(15), S(0)), V(S(3), std::numeric_limits<S>::infinity()), o) ==
         Status::rejected_non_finite);
   CHECK(o.roll_setpoint == S(7));
   // The parameter ranges that keep the outputs finite: one value just outside each, on the
@@ -236,11 +256,11 @@ TEMPLATE_TEST_CASE("NPFG converges to a line and an orbit from 150 m off", "[gui
   NpfgRun line, orbit, orbit_wind;
   REQUIRE_NO_ALLOCATION({
     line = leeway::test::fly_npfg<S, false>(plane(150.0, 0.0, 0.0, 0.0), north_line<S>(), orbit150<S>(),
-                                            Vector2<double>::Zero(), true, 150.0, 3.0);
+                                            Vector2<double>::Zero(), 150.0, 3.0);
     orbit = leeway::test::fly_npfg<S, true>(plane(300.0, 3.14159265, 0.0, 0.0), north_line<S>(), orbit150<S>(),
-                                            Vector2<double>::Zero(), true, 200.0, 3.0);
+                                            Vector2<double>::Zero(), 200.0, 3.0);
     orbit_wind = leeway::test::fly_npfg<S, true>(plane(300.0, 3.14159265, 3.0, -4.0), north_line<S>(),
-                                                 orbit150<S>(), Vector2<double>(3.0, -4.0), true, 300.0, 3.0);
+                                                 orbit150<S>(), Vector2<double>(3.0, -4.0), 300.0, 3.0);
   });
   REQUIRE_FALSE(line.m.failed);
   REQUIRE_FALSE(orbit.m.failed);
@@ -272,7 +292,7 @@ TEMPLATE_TEST_CASE("NPFG in excess wind raises the airspeed reference and holds 
     NpfgRun r;
     REQUIRE_NO_ALLOCATION({
       r = leeway::test::fly_npfg<S, false>(plane(east, 1.3, 0.0, -18.4), north_line<S>(), orbit150<S>(),
-                                           Vector2<double>(0.0, -18.4), true, 300.0, 3.0);
+                                           Vector2<double>(0.0, -18.4), 300.0, 3.0);
     });
     CAPTURE(east, r.m.max_late_error, r.airspeed_ref_late, r.min_ground_speed_late, r.m.settling_time);
     REQUIRE_FALSE(r.m.failed);
@@ -302,7 +322,7 @@ TEMPLATE_TEST_CASE("NPFG in a head wind of 0.9 x airspeed keeps a positive groun
   NpfgRun r;
   REQUIRE_NO_ALLOCATION({
     r = leeway::test::fly_npfg<S, false>(plane(50.0, 0.0, -13.5, 0.0), north_line<S>(), orbit150<S>(),
-                                         Vector2<double>(-13.5, 0.0), true, 300.0, 3.0);
+                                         Vector2<double>(-13.5, 0.0), 300.0, 3.0);
   });
   CAPTURE(r.airspeed_ref_late, r.min_ground_speed_late, r.m.max_late_error);
   REQUIRE_FALSE(r.m.failed);
@@ -311,50 +331,71 @@ TEMPLATE_TEST_CASE("NPFG in a head wind of 0.9 x airspeed keeps a positive groun
   CHECK(r.m.max_late_error < 0.1);
 }
 
+namespace {
+// Steady cross-track error of NPFG with PX4's closure on a straight line, for a true wind w and
+// an estimate w_hat (north, east; line north, airspeed held at the 15 m/s reference). In the
+// steady state v_g = (g, 0), g = w_n + sqrt(15^2 - w_e^2), along the line; the heading loop is
+// at rest when v_g - w_hat points along the reference air direction r, which with w_hat makes
+// the bearing b: 15 r + w_hat || b. So the bearing's angle from the track is
+// beta = atan2((1 - 15/D) w_hat_e, (15/D) g + (1 - 15/D) w_hat_n), D = |v_g - w_hat|, and the
+// look-ahead law (angle from the track (pi/2)(2x - x^2), x = |e| / e_b, e_b = g x 10 x 0.7)
+// gives |e| = e_b (1 - sqrt(1 - 2 |beta| / pi)), on the side the bearing turns away from.
+double steady_offset(double wn, double we, double wn_hat, double we_hat) {
+  const double va = 15.0;
+  const double g = std::sqrt(va * va - we * we) + wn;
+  const double dn = g - wn_hat, de = -we_hat;
+  const double d = std::sqrt(dn * dn + de * de);
+  const double k = va / d;
+  const double beta = std::atan2((1.0 - k) * we_hat, k * g + (1.0 - k) * wn_hat);
+  const double eb = g * 10.0 * 0.7;
+  const double e = eb * (1.0 - std::sqrt(1.0 - 2.0 * std::abs(beta) / 3.14159265358979));
+  return beta > 0.0 ? -e : e;  // a bearing turned right (east) means the aircraft is left
+}
+}  // namespace
+
 TEMPLATE_TEST_CASE("NPFG with a wrong wind estimate, and without one", "[guidance][npfg]", float, double) {
   using S = TestType;
-  // True wind 8 m/s toward the east across the northbound line. An estimate 5 m/s short across
-  // the track makes the heading stage under-crab; the position loop balances it where the
-  // bearing's angle from the track, about pi e / e_b, equals the course error dw / V_g:
-  // e = dw period damping / pi = 5 x 10 x 0.7 / pi = 11.1 m. Measured 11.34 m, constant (no
-  // divergence). An estimate 5 m/s off along the track costs no cross-track error. Without a
-  // wind estimate the fallback closes on the course over ground: no steady error either.
+  // True wind 8 m/s toward the east across the northbound line. PX4's closure compares the
+  // reference air direction with v_g - w_hat, the measured ground velocity less the estimate,
+  // so an estimate error enters only through the airspeed it implies (|v_g - w_hat| against
+  // the 15 m/s reference): steady_offset above. 5 m/s short across the track: 0.88 m (with a
+  // closure on the true heading it was dw period damping / pi = 11.1 m); 5 m/s long: -6.2 m;
+  // 5 m/s along: 5.3 m. Without an estimate (zero wind) the loop closes on the course over
+  // ground: no steady error; an estimate of 1 mm/s gives the same within a millimetre (the
+  // law is continuous in w_hat).
   const KinematicPlane start = plane(0.0, -0.5, 0.0, 8.0);
-  NpfgRun cross_short, cross_long, along, none, zero, tiny;
+  NpfgRun cross_short, cross_long, along, none, tiny;
   REQUIRE_NO_ALLOCATION({
     cross_short = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 3.0),
-                                                   true, 300.0, 3.0);
+                                                   300.0, 3.0);
     cross_long = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 13.0),
-                                                  true, 300.0, 3.0);
-    along = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(5.0, 8.0), true,
+                                                  300.0, 3.0);
+    along = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(5.0, 8.0),
                                              300.0, 3.0);
-    none = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 8.0), false,
+    none = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 0.0),
                                             300.0, 3.0);
-    zero = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 0.0), true,
-                                            300.0, 3.0);
-    tiny = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 1e-3), true,
+    tiny = leeway::test::fly_npfg<S, false>(start, north_line<S>(), orbit150<S>(), Vector2<double>(0.0, 1e-3),
                                             300.0, 3.0);
   });
-  CAPTURE(cross_short.mean_late_error, cross_long.mean_late_error, along.m.max_late_error, none.m.max_late_error);
+  CAPTURE(cross_short.mean_late_error, cross_long.mean_late_error, along.mean_late_error, none.m.max_late_error,
+          tiny.m.max_late_error);
   REQUIRE_FALSE(cross_short.m.failed);
   REQUIRE_FALSE(cross_long.m.failed);
   REQUIRE_FALSE(along.m.failed);
   REQUIRE_FALSE(none.m.failed);
-  const double predicted = 5.0 * 10.0 * 0.7 / 3.14159265358979;
-  // Under-estimated crosswind (toward the east): the aircraft sits downwind, right of track.
-  CHECK(cross_short.mean_late_error == Approx(predicted).epsilon(0.05));
-  CHECK(cross_long.mean_late_error == Approx(-predicted).epsilon(0.05));
+  REQUIRE_FALSE(tiny.m.failed);
+  // Within 5 % of the prediction (the roll lag and the 50 Hz step are not in it).
+  CHECK(cross_short.mean_late_error == Approx(steady_offset(0.0, 8.0, 0.0, 3.0)).epsilon(0.05));
+  CHECK(cross_long.mean_late_error == Approx(steady_offset(0.0, 8.0, 0.0, 13.0)).epsilon(0.05));
+  CHECK(along.mean_late_error == Approx(steady_offset(0.0, 8.0, 5.0, 8.0)).epsilon(0.05));
+  // The predictions themselves, against the figures above (a check of the formula's signs).
+  CHECK(steady_offset(0.0, 8.0, 0.0, 3.0) == Approx(0.88).epsilon(0.05));
+  CHECK(steady_offset(0.0, 8.0, 0.0, 13.0) < -3.0);
+  CHECK(steady_offset(0.0, 8.0, 5.0, 8.0) > 3.0);
   // Steady, not drifting: the last quarter stays within 1 cm of its mean.
   CHECK(cross_short.m.max_late_error - std::abs(cross_short.mean_late_error) < 0.01);
-  CHECK(along.m.max_late_error < 0.05);
   CHECK(none.m.max_late_error < 0.05);
   CHECK(none.airspeed_ref_late == Approx(15.0));
-  // A zero wind vector counts as no estimate: the same fallback, no steady error. A tiny but
-  // non-zero estimate is trusted: the heading loop then misses the whole 8 m/s, and the error
-  // is the wrong-wind figure for dw = 8 m/s: 8 x 10 x 0.7 / pi = 17.8 m (measured 17.7 m).
-  REQUIRE_FALSE(zero.m.failed);
-  REQUIRE_FALSE(tiny.m.failed);
-  CAPTURE(zero.m.max_late_error, tiny.mean_late_error);
-  CHECK(zero.m.max_late_error < 0.05);
-  CHECK(tiny.mean_late_error == Approx(8.0 * 10.0 * 0.7 / 3.14159265358979).epsilon(0.05));
+  CHECK(tiny.m.max_late_error < 0.05);
+  CHECK(std::abs(tiny.mean_late_error - none.mean_late_error) < 1e-3);
 }

@@ -61,9 +61,8 @@ TEMPLATE_TEST_CASE("NPFG flies a survey plan: turns flyable, lines held", "[guid
       const V pos = p.position().cast<S>();
       const V vel = p.ground_velocity().cast<S>();
       const Status st = s.kind == SurveySegment<S>::Kind::line
-                            ? npfg.update_line(pos, vel, S(p.heading), S(p.airspeed), s.line, p.wind.cast<S>(), true, o)
-                            : npfg.update_orbit(pos, vel, S(p.heading), S(p.airspeed), s.arc.orbit, p.wind.cast<S>(),
-                                                true, o);
+                            ? npfg.update_line(pos, vel, p.wind.cast<S>(), s.line, o)
+                            : npfg.update_orbit(pos, vel, p.wind.cast<S>(), s.arc.orbit, o);
       REQUIRE(st == Status::ok);
       S cmd = S(0);
       REQUIRE(roll.from_roll(o.roll_setpoint, S(0.02), cmd) == Status::ok);

@@ -147,10 +147,11 @@ TEMPLATE_TEST_CASE("PX4#22411: NPFG without a valid wind near zero ground speed 
   using S = TestType;
   // PX4#22411: NPFG cannot produce reliable roll setpoints when the wind estimate is not yet
   // valid and the ground speed is near zero or the aircraft is pushed back by the wind; the
-  // PR blends to a held roll. leeway's NPFG without a wind (wind_valid false, or a zero wind)
-  // runs its documented fallback: it closes on the course over ground at the ground speed, and
-  // rejects a ground speed below 0.1 m/s (rejected_out_of_range, output untouched); the
-  // autopilot then holds its last roll command.
+  // PR blends to a held roll. leeway's NPFG closes its heading loop on v_g - w_hat as PX4 does;
+  // without a wind estimate (zero wind) that is the course over ground at the ground speed, and
+  // the feedback is the cross product gain x (v_g x r) with the unit reference r: at most
+  // gain x |v_g| (gain 4 pi 0.7 / 10 = 0.88 1/s), so a ground speed near zero gives a roll near
+  // zero (plus the feed-forward, zero on a line) instead of a noisy course.
   Npfg<S> npfg;
   LinePath<S> line;
   line.a = Vector2<S>(S(0), S(0));
@@ -165,28 +166,27 @@ TEMPLATE_TEST_CASE("PX4#22411: NPFG without a valid wind near zero ground speed 
       NpfgOutput<S> out;
       Status st = Status::ok;
       REQUIRE_NO_ALLOCATION({
-        st = npfg.update_line(Vector2<S>(S(100), offset), vg, S(0), S(16), line, Vector2<S>::Zero(), false, out);
+        st = npfg.update_line(Vector2<S>(S(100), offset), vg, Vector2<S>::Zero(), line, out);
       });
       INFO("offset " << offset << " ground velocity " << vg.transpose());
       REQUIRE(st == Status::ok);
-      CHECK_FALSE(out.wind_used);
       CHECK(is_finite(out.roll_setpoint));
       CHECK(std::abs(out.roll_setpoint) <= limit);
+      CHECK(std::abs(out.lateral_accel) <= S(0.8797f) * vg.norm());
     }
-    // Below 0.1 m/s the course over ground is noise: rejected, nothing written.
+    // At 0.06 m/s the course over ground is noise, and the command is small with it.
     NpfgOutput<S> out;
-    out.roll_setpoint = S(0.25f);
-    CHECK(npfg.update_line(Vector2<S>(S(100), offset), Vector2<S>(S(0.05f), S(0.03f)), S(0), S(16), line,
-                           Vector2<S>::Zero(), false, out) == Status::rejected_out_of_range);
-    CHECK(out.roll_setpoint == S(0.25f));
+    REQUIRE(npfg.update_line(Vector2<S>(S(100), offset), Vector2<S>(S(0.05f), S(0.03f)), Vector2<S>::Zero(), line,
+                             out) == Status::ok);
+    CHECK(std::abs(out.lateral_accel) <= S(0.8797f) * std::sqrt(S(0.0034f)));
   }
 
-  // The autopilot (NPFG, no wind source: wind_valid false) held still over ground by a
-  // 16 m/s headwind for 60 s: GNSS says 0 m/s while the aircraft heads north at 16 m/s through
-  // the air, 20 m right of the line. The position filter's velocity correction takes the
-  // ground velocity from the model (air velocity) down to the GNSS one, below 0.1 m/s. Every
-  // step is accepted, the roll stays finite and within its limit, and in every step where NPFG
-  // rejects (ground speed below 0.1 m/s) the previous roll command is held; that happens.
+  // The autopilot (NPFG, no wind source: zero wind) held still over ground by a 16 m/s
+  // headwind for 60 s: GNSS says 0 m/s while the aircraft heads north at 16 m/s through the
+  // air, 20 m right of the line. The position filter's velocity correction takes the ground
+  // velocity from the model (air velocity) down to the GNSS one. Every step is accepted (the
+  // guidance too), the roll stays finite and within its limit, and at the end the roll is what
+  // the ground speed allows: |a| <= 0.88 |v|.
   SurveyPlan<S, 8> plan;
   plan.count = plan.line_count = 1;
   plan.segments[0].kind = SurveySegment<S>::Kind::line;
@@ -206,7 +206,7 @@ TEMPLATE_TEST_CASE("PX4#22411: NPFG without a valid wind near zero ground speed 
   AutopilotOutput<S> out;
   S previous = S(0);
   const S pos_n = S(100);
-  int held = 0, bad = 0;
+  int rejected = 0, bad = 0;
   const S roll_limit = p.heading.roll.roll_limit;
   REQUIRE_NO_ALLOCATION({
     for (int i = 0; i < 600; ++i) {
@@ -215,16 +215,14 @@ TEMPLATE_TEST_CASE("PX4#22411: NPFG without a valid wind near zero ground speed 
       in.airspeed = S(16) + S(0.01f) * S(i % 3);
       if (ap.step(in, S(0.1), out) != Status::ok) ++bad;
       if (!is_finite(out.roll) || std::abs(out.roll) > std::fmax(roll_limit, limit) + S(1e-6f)) ++bad;
-      if (i > 0 && out.guidance_status != Status::ok) {
-        held += out.roll == previous ? 1 : 0;
-        bad += out.roll == previous ? 0 : 1;
-      }
+      if (i > 0 && out.guidance_status != Status::ok) ++rejected;
       previous = out.roll;
     }
   });
-  INFO("steps with the roll held: " << held);
+  INFO("guidance rejections: " << rejected << ", last roll " << previous << ", speed " << out.velocity.norm());
   CHECK(bad == 0);
-  CHECK(held > 0);
+  CHECK(rejected == 0);
+  CHECK(std::abs(previous) <= std::atan(S(0.8797f) * out.velocity.norm() / S(9.80665f)) + S(1e-3f));
 }
 
 TEMPLATE_TEST_CASE("ArduPilot#29113: a botched launch does not leave a wild wind estimate (WindEkf)", "[loop][field]",

@@ -493,7 +493,7 @@ template <class S>
 Observed npfg_out(const NpfgOutput<S>& o) {
   Observed v;
   put(v, o.course.bearing, o.heading.air_direction, o.heading.airspeed_reference, o.heading.min_airspeed,
-      o.lateral_accel, o.roll_setpoint, o.wind_used ? 1.0 : 0.0, o.heading.feasible ? 1.0 : 0.0);
+      o.lateral_accel, o.roll_setpoint, o.heading.feasible ? 1.0 : 0.0);
   return v;
 }
 
@@ -605,27 +605,22 @@ RowResult npfg_update_row() {
   struct A {
     Vector2<S> p = Orbit ? Vector2<S>(S(10), S(40)) : Vector2<S>(S(100), S(40));
     Vector2<S> vg = Vector2<S>(S(17), S(2));
-    S heading = S(0.2);
-    S airspeed = S(17);
     LinePath<S> line = good_line<S>();
     OrbitPath<S> orbit = good_orbit<S>();
     Vector2<S> wind = Vector2<S>(S(3), S(-2));
-    bool wind_valid = true;
   };
   Row<T, A> row("guidance", Orbit ? "Npfg::update_orbit" : "Npfg::update_line", "guidance/npfg.hpp", [](T&) {}, A{},
                 [](T& t, const A& a) {
-                  return Orbit ? t.g.update_orbit(a.p, a.vg, a.heading, a.airspeed, a.orbit, a.wind, a.wind_valid, t.out)
-                               : t.g.update_line(a.p, a.vg, a.heading, a.airspeed, a.line, a.wind, a.wind_valid, t.out);
+                  return Orbit ? t.g.update_orbit(a.p, a.vg, a.wind, a.orbit, t.out)
+                               : t.g.update_line(a.p, a.vg, a.wind, a.line, t.out);
                 });
   row.observe([](const T& t) { return npfg_out(t.out); })
       .nonfinite({[](A& a, double v) { a.p(1) = S(v); }, [](A& a, double v) { a.vg(0) = S(v); },
-                  [](A& a, double v) { a.heading = S(v); }, [](A& a, double v) { a.airspeed = S(v); },
                   [](A& a, double v) { a.wind(1) = S(v); },
                   [](A& a, double v) {
                     a.line.b(0) = S(v);
                     a.orbit.radius = S(v);
-                  }})
-      .airspeed([](A& a, double v) { a.airspeed = S(v); }, reject, reject, accept);
+                  }});
   if (Orbit) {
     row.bad(c_params, [](A& a) { a.orbit.radius = S(0); });
   } else {

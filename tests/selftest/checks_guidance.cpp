@@ -59,8 +59,7 @@ void checks_guidance(Runner& r) {
   NpfgOutput<S> no;
   // Excess wind: on the northbound line, wind 18.4 m/s toward the west, flying north-east-ish.
   // Airspeed reference sqrt(5^2 + 18.4^2) = 19.0672 m/s; heading asin(18.4 / 19.0672) = 1.30546 rad.
-  r.check(npfg.update_line(V(100.0f, 0.0f), V(5.0f, 0.0f), 1.3f, 19.0f, line, V(0.0f, -18.4f), true, no) ==
-              Status::ok,
+  r.check(npfg.update_line(V(100.0f, 0.0f), V(5.0f, 0.0f), V(0.0f, -18.4f), line, no) == Status::ok,
           "NPFG line step");
   r.near(no.heading.airspeed_reference, 19.06725f, 1e-3f, "airspeed raised for 5 m/s over ground");
   r.near(no.heading.heading_command(), 1.305464f, 1e-4f, "heading into the excess wind");

@@ -713,9 +713,9 @@ class Autopilot {
     if constexpr (has_npfg) {
       if (params_.guidance == GuidanceLaw::npfg) {
         NpfgOutput<Scalar> o;
-        const bool wind_valid = params_.wind_source != WindSource::none;
-        const Status st = line ? npfg_.update_line(p, v, heading, horizontal_airspeed, s.line, wind2, wind_valid, o)
-                               : npfg_.update_orbit(p, v, heading, horizontal_airspeed, s.arc.orbit, wind2, wind_valid, o);
+        // The heading loop closes on v - wind2 (PX4's closure); no wind source gives zero wind,
+        // and with it the course-over-ground law.
+        const Status st = line ? npfg_.update_line(p, v, wind2, s.line, o) : npfg_.update_orbit(p, v, wind2, s.arc.orbit, o);
         if (st != Status::ok) return st;
         out.cross_track = o.course.cross_track;
         out.course_command = o.course.course_command();

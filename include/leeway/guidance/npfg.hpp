@@ -2,7 +2,12 @@
 // (1) course command: e_b = V_g period damping, look-ahead (pi/2)(1 - e/e_b)^2, feasibility,
 // period bounds, curvature feed-forward; (2) course to heading through the wind triangle with
 // the airspeed reference that keeps a minimum ground speed; (3) heading loop
-// a = (4 pi damping / period) V_a sin(error). NED; wind blows toward; a > 0 and curvature > 0 right.
+// a = (4 pi damping / period) V_a sin(error), closed on the air velocity v_a = v_g - w_hat as PX4
+// closes it (v1.14 src/lib/npfg/npfg.cpp, guideToPath: air_vel = ground_vel - wind_vel, then
+// lateralAccel(air_vel, air_vel_ref); the newer split's caller passes controlHeading the heading
+// atan2(v_g - w_hat) and the airspeed |v_g - w_hat|). The law is continuous in w_hat: at zero wind
+// it is the course-over-ground law at the ground speed, with no switch. NED; wind blows toward;
+// a > 0 and curvature > 0 right.
 #pragma once
 
 #include <cmath>
@@ -42,6 +47,12 @@ struct NpfgHeading {
   Scalar heading_command() const noexcept { return fast_atan2(air_direction(1), air_direction(0)); }
 };
 
+/// The period the heading loop's gain 4 pi damping / period is taken from.
+enum class NpfgGainPeriod : unsigned char {
+  nominal,  ///< NPFG_PERIOD, as the newer split (AirspeedDirectionController::setPGainFromPeriodAndDamping)
+  adapted,  ///< the period after the stability bounds, as PX4 v1.14 (npfg.cpp guideToPath: pGain(adapted_period_))
+};
+
 /// Everything one NPFG step produces.
 template <class Scalar>
 struct NpfgOutput {
@@ -49,7 +60,6 @@ struct NpfgOutput {
   NpfgHeading<Scalar> heading{};  ///< stage 2
   Scalar lateral_accel{0};        ///< heading loop plus curvature feed-forward [m/s^2]
   Scalar roll_setpoint{0};        ///< atan(a / g) within the roll limit [rad] (no slew limit)
-  bool wind_used{true};           ///< false: the no-wind fallback ran (flag false or zero wind)
 };
 
 /// NPFG with PX4's defaults.
@@ -69,6 +79,10 @@ class Npfg {
     Scalar airspeed_max{20};                  ///< FW_AIRSPD_MAX [m/s], in [nominal, 300]
     Scalar min_ground_speed{5};               ///< FW_GND_SPD_MIN [m/s], in [0, 300]
     Scalar airspeed_buffer{Scalar(1.5)};      ///< feasibility transition width [m/s] (PX4 AIRSPEED_BUFFER), in (0, 100]
+    /// Period of the heading-loop gain. Default nominal: the newer split's, whose heading loop
+    /// is a separate controller tuned by NPFG_PERIOD alone; adapted reproduces v1.14. They differ
+    /// only where the stability bounds move the period (tight orbits at high airspeed).
+    NpfgGainPeriod gain_period{NpfgGainPeriod::nominal};
     /// True for finite values in range. The ranges (wider than PX4's parameter ranges) are what
     /// keeps every output of update() finite for inputs within kInputLimit (see update). The
     /// airspeeds are bounded to what an aircraft flies (1 to 300 m/s): a nominal airspeed near the
@@ -82,12 +96,13 @@ class Npfg {
              roll_limit <= deg_to_rad(Scalar(80)) && period_safety_factor >= Scalar(1) &&
              period_safety_factor <= Scalar(10) && airspeed_nominal >= Scalar(1) && airspeed_max >= airspeed_nominal &&
              airspeed_max <= Scalar(300) && min_ground_speed >= Scalar(0) && min_ground_speed <= Scalar(300) &&
-             airspeed_buffer > Scalar(0) && airspeed_buffer <= Scalar(100);
+             airspeed_buffer > Scalar(0) && airspeed_buffer <= Scalar(100) &&
+             (gain_period == NpfgGainPeriod::nominal || gain_period == NpfgGainPeriod::adapted);
     }
   };
 
   /// The largest root sum of squares of update()'s inputs (tangent, curvature, cross-track,
-  /// ground velocity, heading, airspeed, wind) it accepts: no input is larger in magnitude.
+  /// ground velocity, wind) it accepts: no input is larger in magnitude.
   /// Within it and with valid parameters every output is finite (bounds worked through in
   /// update), so the step needs no check of its results.
   static constexpr Scalar kInputLimit = Scalar(1e6f);
@@ -142,8 +157,9 @@ class Npfg {
   }
 
   /// Stage 3: lateral acceleration from the heading error, (4 pi damping / period) V sin(err),
-  /// held at its maximum beyond 90 deg of error. speed > 0 (airspeed, or ground speed when
-  /// closing on the course). rejected_non_finite, rejected_out_of_range; `accel` on ok.
+  /// held at its maximum beyond 90 deg of error, as the newer split's controlHeading: heading
+  /// atan2(v_g - w_hat) and speed |v_g - w_hat| > 0 give update()'s closure. rejected_non_finite,
+  /// rejected_out_of_range; `accel` on ok.
   [[nodiscard]] Status heading_to_lateral_accel(Scalar heading_command, Scalar heading, Scalar speed, Scalar period,
                                                 Scalar& accel) const noexcept {
     if (!all_finite(heading_command, heading, speed, period)) return Status::rejected_non_finite;
@@ -155,81 +171,67 @@ class Npfg {
     return Status::ok;
   }
 
-  /// One full step on a line: stages 1-3 and the roll setpoint. p position, ground_velocity,
-  /// heading [rad] and airspeed [m/s] of the aircraft, wind estimate and its validity. Without
-  /// a wind estimate (wind_valid false, or a wind of exactly zero, which no estimator reports
-  /// for real air) the documented fallback runs: stage 1 with zero wind, no stage 2 (heading
-  /// command = course command, nominal airspeed reference), and stage 3 closes on the course
-  /// over ground at the ground speed, so a steady wind leaves no steady cross-track error
-  /// (PX4#22411 discusses flying NPFG without a wind estimate).
-  /// Statuses: rejected_non_finite, rejected_out_of_range (airspeed <= 0, or ground speed
-  /// below 0.1 m/s in the fallback), degenerate_geometry; `out` written on ok.
-  [[nodiscard]] Status update_line(const Vector2<Scalar>& p, const Vector2<Scalar>& ground_velocity, Scalar heading,
-                                   Scalar airspeed, const LinePath<Scalar>& line, const Vector2<Scalar>& wind,
-                                   bool wind_valid, NpfgOutput<Scalar>& out) const noexcept {
+  /// One full step on a line: stages 1-3 and the roll setpoint, as PX4's guideToPath takes
+  /// them: p position, ground_velocity and the wind estimate (north, east) [m/s], the path. The
+  /// heading loop closes on the air velocity ground_velocity - wind (PX4's closure), so without a
+  /// wind estimate pass zero wind: the loop then closes on the course over ground at the ground
+  /// speed, and a steady wind leaves no steady cross-track error (PX4#22411 discusses flying
+  /// NPFG without a wind estimate). Statuses: rejected_non_finite, rejected_out_of_range (inputs
+  /// beyond kInputLimit), degenerate_geometry; `out` written on ok.
+  [[nodiscard]] Status update_line(const Vector2<Scalar>& p, const Vector2<Scalar>& ground_velocity,
+                                   const Vector2<Scalar>& wind, const LinePath<Scalar>& line,
+                                   NpfgOutput<Scalar>& out) const noexcept {
     PathPoint<Scalar> pp;
     const Status s = line.evaluate(p, pp);
     if (s != Status::ok) return s;
-    return update(pp, ground_velocity, heading, airspeed, wind, wind_valid, out);
+    return update(pp, ground_velocity, wind, out);
   }
 
   /// One full step on an orbit; as update_line, plus invalid_params for a bad orbit and
   /// degenerate_geometry at the centre.
-  [[nodiscard]] Status update_orbit(const Vector2<Scalar>& p, const Vector2<Scalar>& ground_velocity, Scalar heading,
-                                    Scalar airspeed, const OrbitPath<Scalar>& orbit, const Vector2<Scalar>& wind,
-                                    bool wind_valid, NpfgOutput<Scalar>& out) const noexcept {
+  [[nodiscard]] Status update_orbit(const Vector2<Scalar>& p, const Vector2<Scalar>& ground_velocity,
+                                    const Vector2<Scalar>& wind, const OrbitPath<Scalar>& orbit,
+                                    NpfgOutput<Scalar>& out) const noexcept {
     PathPoint<Scalar> pp;
     const Status s = orbit.evaluate_local(p, pp);
     if (s != Status::ok) return s;
-    return update(pp, ground_velocity, heading, airspeed, wind, wind_valid, out);
+    return update(pp, ground_velocity, wind, out);
   }
 
   /// One full step from a path point (tangent, curvature and cross-track from any path's
   /// evaluate), as PX4's guideToPath takes the closest point and tangent. Statuses as
   /// update_line without the geometry ones.
-  [[nodiscard]] Status update(const PathPoint<Scalar>& pp, const Vector2<Scalar>& vg, Scalar heading, Scalar airspeed,
-                              const Vector2<Scalar>& wind, bool wind_valid, NpfgOutput<Scalar>& result) const noexcept {
-    // One range test for all ten inputs: their root sum of squares within kInputLimit (a NaN or
+  [[nodiscard]] Status update(const PathPoint<Scalar>& pp, const Vector2<Scalar>& vg, const Vector2<Scalar>& wind,
+                              NpfgOutput<Scalar>& result) const noexcept {
+    // One range test for all eight inputs: their root sum of squares within kInputLimit (a NaN or
     // an infinity fails the comparison, a sum that overflows too); the finiteness test runs only
     // for a rejected call, to name the cause. So every input is within kInputLimit in magnitude.
     // Why the outputs then stay finite, with valid parameters (float): speeds are at most
     // 1.5e6 m/s, so squares stay below 1e13; the adapted period is at least
-    // 4 pi damping_min / (2 |kappa| V_a) > 4e-14 s, so the loop gain stays below 3e14 and the
-    // track-error bound above 4e-16 m; the curvature feed-forward is at most
-    // V_a (1 + |w| / 1e-6) 2 V_t < 1e25 (the path-frame curvature never exceeds twice the
+    // 4 pi damping_min / (2 |kappa| V_a) > 4e-14 s, so the loop gain stays below 3e14 (the
+    // heading loop below 5e20) and the track-error bound above 4e-16 m; the curvature
+    // feed-forward is at most V_a (1 + |w| / 1e-6) 2 V_t < 1e25 (the path-frame curvature never exceeds twice the
     // curvature's magnitude); the infeasible-heading direction has a component of at least the
     // airspeed (>= 1 m/s) and so a norm that cannot vanish. fuzz_npfg checks every output.
     const Scalar sum_sq = pp.tangent.squaredNorm() + pp.curvature * pp.curvature + pp.cross_track * pp.cross_track +
-                          vg.squaredNorm() + heading * heading + airspeed * airspeed + wind.squaredNorm();
+                          vg.squaredNorm() + wind.squaredNorm();
     if (!(sum_sq <= kInputLimit * kInputLimit)) {
-      return all_finite(pp.tangent, pp.curvature, pp.cross_track, vg, heading, airspeed, wind)
-                 ? Status::rejected_out_of_range
-                 : Status::rejected_non_finite;
+      return all_finite(pp.tangent, pp.curvature, pp.cross_track, vg, wind) ? Status::rejected_out_of_range
+                                                                           : Status::rejected_non_finite;
     }
-    if (!(airspeed > Scalar(0))) return Status::rejected_out_of_range;
-    const Scalar gs2 = vg.squaredNorm();
-    const bool use_wind = wind_valid && wind.squaredNorm() > Scalar(0);
-    if (!use_wind && !(gs2 > Scalar(0.01f))) return Status::rejected_out_of_range;
     // No rejection past this point: the stages write the result directly.
     NpfgOutput<Scalar>& out = result;
-    const Vector2<Scalar> w = use_wind ? wind : Vector2<Scalar>::Zero();
-    course_stage(pp, vg, w, out.course);
-    Scalar a_fb;
-    if (use_wind) {
-      heading_stage(out.course.bearing, w, out.heading);
-      a_fb = loop(out.heading.air_direction, unit_vector(heading), airspeed,
-                  out.course.adapted_period);
-    } else {
-      const Scalar speed = std::sqrt(gs2);
-      out.heading.air_direction = out.course.bearing;
-      out.heading.airspeed_reference = params_.airspeed_nominal;
-      out.heading.min_airspeed = Scalar(0);
-      out.heading.feasible = true;
-      a_fb = loop(out.course.bearing, vg / speed, speed, out.course.adapted_period);
-    }
-    out.lateral_accel = a_fb + out.course.lateral_accel_ff;
+    course_stage(pp, vg, wind, out.course);
+    heading_stage(out.course.bearing, wind, out.heading);
+    const Scalar period = params_.gain_period == NpfgGainPeriod::nominal ? params_.period : out.course.adapted_period;
+    // Heading loop on the air velocity: gain x |v_a| sin(error) is gain x (v_a x unit reference),
+    // held at +-gain |v_a| beyond 90 deg of error; at zero air velocity it is zero.
+    const Vector2<Scalar> air = vg - wind;
+    const Vector2<Scalar>& ref = out.heading.air_direction;
+    const Scalar sn = cross(air, ref);
+    const Scalar s = air.dot(ref) >= Scalar(0) ? sn : (sn < Scalar(0) ? -air.norm() : air.norm());
+    out.lateral_accel = k_.gain_numerator / period * s + out.course.lateral_accel_ff;
     out.roll_setpoint = clamp(fast_atan(out.lateral_accel / gravity<Scalar>), -params_.roll_limit, params_.roll_limit);
-    out.wind_used = use_wind;
     return Status::ok;
   }
 
