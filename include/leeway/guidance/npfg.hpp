@@ -6,8 +6,12 @@
 // closes it (v1.14 src/lib/npfg/npfg.cpp, guideToPath: air_vel = ground_vel - wind_vel, then
 // lateralAccel(air_vel, air_vel_ref); the newer split's caller passes controlHeading the heading
 // atan2(v_g - w_hat) and the airspeed |v_g - w_hat|). The law is continuous in w_hat: at zero wind
-// it is the course-over-ground law at the ground speed, with no switch. NED; wind blows toward;
-// a > 0 and curvature > 0 right.
+// it is the course-over-ground law at the ground speed, with no switch. v1.14's wind-excess
+// regulation (NPFG_WIND_REG: with a tailwind of at least the minimum ground speed along a
+// bearing infeasible at the nominal airspeed, fly perpendicular to the bearing at |w x b|, or
+// the infeasible law at V_max) is not implemented: leeway flies the newer split's infeasible law
+// at the nominal airspeed there (1072 of the px4 data set's 20000 cases; px4_conformance_test).
+// NED; wind blows toward; a > 0 and curvature > 0 right.
 #pragma once
 
 #include <cmath>
