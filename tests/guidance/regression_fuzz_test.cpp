@@ -12,6 +12,27 @@
 
 using namespace leeway;
 
+TEMPLATE_TEST_CASE("fuzz_l1_guidance: the L1 direction is a unit vector at positions near the float limit",
+                   "[l1][fuzz]", float, double) {
+  using S = TestType;
+  // Found by fuzz_l1_guidance: past B with turn_back at (-max, -max), the direction to B came out
+  // (0, 0): Eigen's stableNormalized overflows computing the norm of (-max, -max). Scaled by
+  // the larger component first it is (1, 1) / sqrt 2.
+  const S big = std::numeric_limits<S>::max();
+  L1Guidance<S> g;
+  typename L1Guidance<S>::Params p;
+  p.past_end = L1PastEnd::turn_back;
+  REQUIRE(g.set_params(p) == Status::ok);
+  LinePath<S> line;
+  line.a = Vector2<S>(S(0), S(0));
+  line.b = Vector2<S>(S(1000), S(0));
+  L1Output<S> out;
+  REQUIRE_NO_ALLOCATION(
+      { REQUIRE(g.update_line(Vector2<S>(-big, -big), Vector2<S>(S(1e-3f), S(1e-3f)), line, S(0.1), out) == Status::ok); });
+  CHECK(double(out.nav_direction(0)) == Approx(std::sqrt(0.5)).epsilon(1e-6));
+  CHECK(double(out.nav_direction(1)) == Approx(std::sqrt(0.5)).epsilon(1e-6));
+}
+
 TEMPLATE_TEST_CASE("fuzz_l1_guidance: a ground speed that overflows is rejected, not turned into a NaN command",
                    "[l1][fuzz]", float, double) {
   using S = TestType;

@@ -120,11 +120,11 @@ class L1Guidance {
     if (dist_a2 > l1 * l1 && pp.along_track < Scalar(0) && pp.along_track * pp.along_track > Scalar(0.5) * dist_a2) {
       // eta: angle from v to the direction p -> a (> 0 when a lies to the right of v).
       eta = fast_atan2(-(v(0) * ap(1) - v(1) * ap(0)), -v.dot(ap));
-      nav = -ap.stableNormalized();
+      nav = -unit(ap);
     } else if (past_b) {
       // The same toward b.
       eta = fast_atan2(-(v(0) * bp(1) - v(1) * bp(0)), -v.dot(bp));
-      nav = -bp.stableNormalized();
+      nav = -unit(bp);
     } else {
       // eta_2: angle from the ground velocity to the track (> 0 when v points left of it).
       const Scalar eta2 = fast_atan2(-(t(0) * v(1) - t(1) * v(0)), t.dot(v));
@@ -206,6 +206,14 @@ class L1Guidance {
   }
 
  private:
+  // The unit vector along a non-zero finite v, also near the float limit (Eigen's
+  // stableNormalized returns zero for (-FLT_MAX, -FLT_MAX): its norm overflows; fuzz_l1_guidance).
+  static Vector2<Scalar> unit(const Vector2<Scalar>& v) noexcept {
+    const Scalar m = std::fmax(std::abs(v(0)), std::abs(v(1)));
+    const Vector2<Scalar> u = v / m;
+    return u / u.norm();
+  }
+
   Params params_{};
   Scalar sin_max_capture_{Scalar(0.70710678f)};  // sin(params_.max_capture_angle)
   Scalar xtrack_i_{0};
