@@ -26,6 +26,7 @@
 #include "leeway/guidance/path.hpp"
 #include "leeway/guidance/survey.hpp"
 #include "leeway/guidance/vector_field.hpp"
+#include "leeway/wind/ekf2_wind.hpp"
 #include "leeway/wind/gnss_wind_estimator.hpp"
 #include "leeway/wind/spsa_wind_tracker.hpp"
 #include "leeway/wind/wind_ekf.hpp"
@@ -51,12 +52,17 @@ enum class GuidanceLaw : std::uint8_t {
 enum class WindSource : std::uint8_t {
   none,      ///< zero wind
   triangle,  ///< 2-D triangle (GNSS velocity - airspeed along heading), low-passed
-  wind_ekf,  ///< air-data wind EKF (airspeed + synthetic sideslip), as stock PX4: the paper's baseline
+  /// The airspeed selector's wind estimator of PX4 (WindEstimator, published as
+  /// `airspeed_wind`): the air-data WindEkf (airspeed + synthetic sideslip, airspeed scale).
+  wind_ekf,
   gnss_only, ///< wind and airspeed from GNSS velocity and heading in turns (no airspeed sensor needed)
   tracker_paper,       ///< the SPSA wind tracker, section 4.3.2 as printed
   tracker_engineered,  ///< the SPSA wind tracker on the measured model mismatch
   tracker_warm,        ///< the engineered tracker, warm-started from the WindEkf until it has converged
   oracle,    ///< the true wind, handed in by the simulation: the bound on any estimate
+  /// EKF2-like wind (Ekf2Wind): what a fixed-wing PX4 v1.14 hands NPFG (the `wind` topic), the
+  /// baseline "stock PX4 (EKF2-like)"; a reduced filter, not checked against EKF2's outputs.
+  px4_ekf2,
 };
 
 /// Name of a guidance law ("l1", ...).
@@ -80,6 +86,7 @@ constexpr const char* to_string(WindSource w) noexcept {
     case WindSource::tracker_engineered: return "tracker_engineered";
     case WindSource::tracker_warm: return "tracker_warm";
     case WindSource::oracle: return "oracle";
+    case WindSource::px4_ekf2: return "px4_ekf2";
   }
   return "unknown";
 }
@@ -108,14 +115,14 @@ using GuidanceLawSet = ChoiceSet<GuidanceLaw, Laws...>;
 /// Every wind source.
 using AllWindSources = WindSourceSet<WindSource::none, WindSource::triangle, WindSource::wind_ekf, WindSource::gnss_only,
                                      WindSource::tracker_paper, WindSource::tracker_engineered,
-                                     WindSource::tracker_warm, WindSource::oracle>;
+                                     WindSource::tracker_warm, WindSource::oracle, WindSource::px4_ekf2>;
 /// Every guidance law.
 using AllGuidanceLaws = GuidanceLawSet<GuidanceLaw::l1, GuidanceLaw::vector_field, GuidanceLaw::npfg>;
 
 /// The wind sources and guidance laws an Autopilot compiles in (its third template argument).
 /// A block no selected source or law needs is neither instantiated nor stored (the WindEkf for
 /// wind_ekf or tracker_warm, the tracker for the tracker_* sources, the GNSS-only estimator for
-/// gnss_only; L1 with its roll stage, the vector field with the heading hold, NPFG), and
+/// gnss_only, the EKF2-like filter for px4_ekf2; L1 with its roll stage, the vector field with the heading hold, NPFG), and
 /// Autopilot::set_params rejects an unselected choice with Status::not_compiled_in. The
 /// default, everything, is the autopilot every host test and figure uses.
 template <class WindSources = AllWindSources, class GuidanceLaws = AllGuidanceLaws>
@@ -130,6 +137,7 @@ struct AutopilotFeatures {
   static constexpr bool tracker =
       has(WindSource::tracker_paper) || has(WindSource::tracker_engineered) || has(WindSource::tracker_warm);
   static constexpr bool gnss_only = has(WindSource::gnss_only);
+  static constexpr bool px4_ekf2 = has(WindSource::px4_ekf2);
   /// The Params defaults: the recommended configuration, NPFG with the warm-started engineered
   /// SPSA tracker (of every guidance law and wind source but the oracle, the lowest mean true
   /// deviation over the scenarios of docs/results.md), each when compiled in, else the first
@@ -190,6 +198,13 @@ struct AutopilotOutput {
   Scalar climb_rate{0};  ///< air-relative climb-rate setpoint [m/s]
   Scalar airspeed{0};    ///< airspeed setpoint [m/s]
   Vector3<Scalar> wind{Vector3<Scalar>::Zero()};  ///< published wind estimate (toward), NED [m/s]
+  /// Its error variance (north, east) [m^2/s^2], as PX4's `wind` topic (variance_north,
+  /// variance_east): px4_ekf2 and wind_ekf their P; gnss_only its covariance (its prior while
+  /// not observable); triangle the low-passed white measurement noise (triangle_noise);
+  /// tracker_engineered and tracker_warm the same for the tracker's published low-pass (the
+  /// WindEkf's P while tracker_warm flies the WindEkf's wind); tracker_paper and none the prior
+  /// no_estimate_variance; oracle 0. Before a source has an estimate: no_estimate_variance.
+  Vector2<Scalar> wind_variance{Vector2<Scalar>::Zero()};
   Vector2<Scalar> position{Vector2<Scalar>::Zero()};  ///< the autopilot's own position (north, east) [m]
   Vector2<Scalar> velocity{Vector2<Scalar>::Zero()};  ///< its ground velocity estimate [m/s]
   Scalar cross_track{0};   ///< from its own position to the active segment [m], positive right
@@ -212,8 +227,8 @@ struct AutopilotDiagnostics {
   /// estimator's velocity update, the tracker's step, the triangle's update; none and oracle
   /// report ok. Not overwritten by a step without a measurement (not_observable).
   Status wind{Status::not_initialized};
-  Status airspeed{Status::not_initialized};  ///< the WindEkf's last airspeed fusion (wind_ekf, tracker_warm)
-  Status sideslip{Status::not_initialized};  ///< the WindEkf's last synthetic-sideslip fusion
+  Status airspeed{Status::not_initialized};  ///< the last airspeed fusion (WindEkf: wind_ekf, tracker_warm; Ekf2Wind: px4_ekf2)
+  Status sideslip{Status::not_initialized};  ///< the last synthetic-sideslip fusion (same filters)
   Status gnss{Status::not_initialized};      ///< the position filter's last GNSS fix update
   bool airspeed_fault{false};  ///< the wind source has declared the Pitot faulty (WindEkf, tracker)
   Scalar gnss_silence{0};      ///< since the last fresh valid GNSS fix [s] (0 before the first)
@@ -269,10 +284,21 @@ class Autopilot {
     typename Tracker::Params tracker{};  ///< form set from wind_source
     typename WindEkf<Scalar>::Params wind_ekf{};
     typename GnssWindEstimator<Scalar>::Params gnss_only{};
+    typename Ekf2Wind<Scalar>::Params px4_ekf2{};
+    /// White noise of the triangle's readings, for the variance the triangle and the tracker
+    /// publish: GNSS velocity per axis [m^2/s^2], heading [rad^2], airspeed [m^2/s^2]. Defaults:
+    /// leeway::sim's sensors (0.05 m/s, 0.5 deg, 0.2 m/s). Biases (heading, airspeed scale) and
+    /// turbulence are not white and not in it.
+    Vector3<Scalar> triangle_noise{Scalar(0.0025f), Scalar(7.61544e-5f), Scalar(0.04f)};
+    /// The wind variance per axis published without an estimate (none, tracker_paper, any
+    /// source before its first estimate) [m^2/s^2]: sd 5 m/s, the WindEkf's variance cap.
+    Scalar no_estimate_variance{Scalar(25)};
     bool valid() const noexcept {
       if (!(all_finite(cruise_airspeed, altitude, triangle_time_constant, min_airspeed, max_airspeed, max_dt) &&
             cruise_airspeed > Scalar(0) && triangle_time_constant > Scalar(0) && min_airspeed >= Scalar(0) &&
-            max_airspeed > min_airspeed && max_airspeed <= Scalar(300) && max_dt > Scalar(0) && roll.valid() &&
+            max_airspeed > min_airspeed && max_airspeed <= Scalar(300) && max_dt > Scalar(0) &&
+            all_finite(triangle_noise, no_estimate_variance) && (triangle_noise.array() >= Scalar(0)).all() &&
+            no_estimate_variance > Scalar(0) && roll.valid() &&
             altitude_hold.valid() && position.valid()))
         return false;
       if constexpr (has_l1) {
@@ -292,6 +318,9 @@ class Autopilot {
       }
       if constexpr (Features::gnss_only) {
         if (!gnss_only.valid()) return false;
+      }
+      if constexpr (Features::px4_ekf2) {
+        if (!px4_ekf2.valid()) return false;
       }
       return true;
     }
@@ -326,6 +355,7 @@ class Autopilot {
     }
     if constexpr (Features::wind_ekf) (void)wind_ekf_.set_params(p.wind_ekf);
     if constexpr (Features::gnss_only) (void)gnss_only_.set_params(p.gnss_only);
+    if constexpr (Features::px4_ekf2) (void)ekf2_.set_params(p.px4_ekf2);
     params_ = p;
     return Status::ok;
   }
@@ -417,6 +447,7 @@ class Autopilot {
     out.wind_status = update_wind(in, in.attitude.yaw, have_airspeed,
                                   measured_airspeed * fast_cos(in.attitude.pitch), dt, ekf_status);
     out.wind = wind_;
+    out.wind_variance = wind_variance(in, dt);
     update_wind_diagnostics(out.wind_status);
   }
 
@@ -558,8 +589,110 @@ class Autopilot {
           return wind_from_tracker(in, have_airspeed, dt);
         }
         break;
+      case WindSource::px4_ekf2:
+        if constexpr (Features::px4_ekf2) {
+          return wind_from_px4_ekf2(in, dt);
+        }
+        break;
     }
     return Status::not_compiled_in;  // unreachable: set_params accepts compiled-in sources only
+  }
+
+  // The EKF2-like source, in a frame of its own: predict on the body rates' yaw rate, then on a
+  // fresh fix the GNSS velocity, the true airspeed (above EKF2_ARSP_THR) and the synthetic
+  // sideslip (every 150 ms). Starts on the first fresh fix with a usable airspeed (or, without
+  // airspeed, from sideslip alone). Returns the airspeed fusion's status when it ran, else the
+  // GNSS velocity's.
+  template <bool Present = Features::px4_ekf2, std::enable_if_t<Present, int> = 0>
+  LEEWAY_AUTOPILOT_NOINLINE Status wind_from_px4_ekf2(const Readings& in, Scalar dt) noexcept {
+    const Scalar sr = std::sin(in.attitude.roll), cr = std::cos(in.attitude.roll);
+    const Scalar cp = std::cos(in.attitude.pitch);
+    const Scalar yaw_rate = cp > Scalar(0.1f) ? (in.body_rates(1) * sr + in.body_rates(2) * cr) / cp : Scalar(0);
+    if (ekf2_.initialized()) (void)ekf2_.predict(dt, clamp(yaw_rate, Scalar(-10), Scalar(10)));
+    if (!in.gnss_valid || !in.gnss_fresh || !in.attitude_valid) return Status::not_observable;
+    const Scalar tas = in.airspeed_valid ? in.airspeed : Scalar(0);
+    const Scalar vd = in.gnss_velocity(2);
+    if (!ekf2_.initialized()) {
+      const bool airspeed_ok = tas > params_.px4_ekf2.airspeed_threshold;
+      if (!airspeed_ok && !params_.px4_ekf2.fuse_sideslip) return Status::not_observable;
+      const Status st = ekf2_.init(in.gnss_velocity, in.attitude.yaw, airspeed_ok ? tas : Scalar(0));
+      if (st == Status::ok) wind_ << ekf2_.wind(), Scalar(0);
+      return st;
+    }
+    const Status v = ekf2_.fuse_gnss_velocity(Vector2<Scalar>(in.gnss_velocity.template head<2>()));
+    Status a = Status::not_observable;
+    if (in.airspeed_valid) a = ekf2_.fuse_airspeed(in.airspeed, vd);
+    const Status b = ekf2_.fuse_sideslip(attitude_quaternion(in.attitude), vd);
+    if (a != Status::not_observable) diag_.airspeed = a;
+    if (b != Status::not_observable) diag_.sideslip = b;
+    wind_ << ekf2_.wind(), Scalar(0);
+    return a != Status::not_observable ? a : v;
+  }
+  template <bool Present = Features::px4_ekf2, std::enable_if_t<!Present, int> = 0>
+  Status wind_from_px4_ekf2(const Readings&, Scalar) noexcept {
+    return Status::not_compiled_in;
+  }
+
+  // The published wind's variance (north, east) of the source in use (AutopilotOutput::wind_variance).
+  Vector2<Scalar> wind_variance(const Readings& in, Scalar dt) noexcept {
+    const Vector2<Scalar> prior = Vector2<Scalar>::Constant(params_.no_estimate_variance);
+    switch (params_.wind_source) {
+      case WindSource::none:
+      case WindSource::tracker_paper:
+        return prior;
+      case WindSource::oracle:
+        return Vector2<Scalar>::Zero();
+      case WindSource::triangle:
+        if (!triangle_started_) return prior;
+        return lowpassed_triangle_variance(in, dt / (params_.triangle_time_constant + dt));
+      case WindSource::wind_ekf:
+        if constexpr (Features::wind_ekf) {
+          if (wind_ekf_.initialized()) return wind_ekf_.covariance().diagonal().template head<2>();
+        }
+        return prior;
+      case WindSource::gnss_only:
+        if constexpr (Features::gnss_only) {
+          if (gnss_only_.initialized()) return gnss_only_.covariance().diagonal().template head<2>();
+        }
+        return prior;
+      case WindSource::tracker_engineered:
+      case WindSource::tracker_warm:
+        if constexpr (Features::tracker) {
+          if (tracker_converged_) {
+            const Scalar tau = params_.tracker.engineered.publish_time_constant;
+            return lowpassed_triangle_variance(in, dt / (tau + dt));
+          }
+          if constexpr (Features::wind_ekf) {
+            if (params_.wind_source == WindSource::tracker_warm && wind_ekf_.initialized())
+              return wind_ekf_.covariance().diagonal().template head<2>();
+          }
+        }
+        return prior;
+      case WindSource::px4_ekf2:
+        if constexpr (Features::px4_ekf2) {
+          if (ekf2_.initialized()) return ekf2_.wind_variance();
+        }
+        return prior;
+    }
+    return prior;
+  }
+
+  // The variance of a triangle low-passed with gain k per fresh fix, for white reading noise
+  // (triangle_noise): the raw triangle w = v - V (cos, sin)(psi) has per-axis variances
+  // var_v + V^2 var_psi sin^2 + var_V cos^2 (north; east with sin and cos swapped); the low-pass
+  // y += k (x - y) carries P' = (1 - k)^2 P + k^2 R, started at R.
+  Vector2<Scalar> lowpassed_triangle_variance(const Readings& in, Scalar k) noexcept {
+    if (!(in.gnss_valid && in.gnss_fresh && in.attitude_valid && in.airspeed_valid)) return triangle_variance_;
+    const Scalar c = std::cos(in.attitude.yaw), s = std::sin(in.attitude.yaw);
+    const Scalar across = in.airspeed * in.airspeed * params_.triangle_noise(1);
+    const Vector2<Scalar> r(params_.triangle_noise(0) + across * s * s + params_.triangle_noise(2) * c * c,
+                            params_.triangle_noise(0) + across * c * c + params_.triangle_noise(2) * s * s);
+    if (!(triangle_variance_.array() > Scalar(0)).all()) {
+      triangle_variance_ = r;
+    } else {
+      triangle_variance_ = (Scalar(1) - k) * (Scalar(1) - k) * triangle_variance_ + k * k * r;
+    }
+    return triangle_variance_;
   }
 
   // The low-passed 2-D triangle, in a frame of its own (off the tracker's call chain).
@@ -606,6 +739,7 @@ class Autopilot {
     const Status st = tracker_.step(tr, dt, to);
     if (st == Status::rejected_non_finite || st == Status::rejected_bad_dt) return st;
     tracker_pitot_fault_ = to.pitot_fault;
+    tracker_converged_ = to.converged;
     wind_ = to.wind;
     guidance_wind_ = to.control;
     if (params_.wind_source != WindSource::tracker_paper) {
@@ -755,6 +889,8 @@ class Autopilot {
   detail::MaybeBlock<Features::tracker, Tracker> tracker_{};
   detail::MaybeBlock<Features::wind_ekf, WindEkf<Scalar>> wind_ekf_{};
   detail::MaybeBlock<Features::gnss_only, GnssWindEstimator<Scalar>> gnss_only_{};
+  detail::MaybeBlock<Features::px4_ekf2, Ekf2Wind<Scalar>> ekf2_{};
+  Vector2<Scalar> triangle_variance_{Vector2<Scalar>::Zero()};  ///< low-passed triangle variance (0: not started)
   Vector3<Scalar> wind_{Vector3<Scalar>::Zero()};           ///< published estimate
   Vector3<Scalar> guidance_wind_{Vector3<Scalar>::Zero()};  ///< what the guidance flies with (paper tracker: + trial perturbation)
   Scalar airspeed_scale_{1};        ///< true / measured airspeed, from the wind source
@@ -764,6 +900,7 @@ class Autopilot {
   bool triangle_started_{false};
   bool ekf_fused_{false};            ///< the WindEkf fused an airspeed in this step
   bool tracker_pitot_fault_{false};  ///< the tracker's last Pitot verdict
+  bool tracker_converged_{false};    ///< the tracker's window can estimate (engineered form)
   Diagnostics diag_{};
   Scalar roll_command_{0};
   Scalar climb_command_{0};
