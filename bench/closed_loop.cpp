@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   md << "|---|---|---|---:|---:|---:|---:|\n";
   std::vector<std::vector<std::string>> rows;
   for (const auto& c : cells) {
-    md << "| " << c.config.scenario << " | " << to_string(c.config.guidance) << " | " << to_string(c.config.wind)
+    md << "| " << c.config.scenario << " | " << to_string(c.config.guidance) << " | " << wind_source_label(c.config.wind)
        << " | " << estimate_text(c.deviation_true) << " | " << estimate_text(c.deviation_own) << " | "
        << format_fixed(c.altitude_rms.mean, 2) << " | " << format_fixed(c.wind_rms.mean, 2) << " |"
        << (c.unfinished ? " (time cap hit)" : "") << "\n";

@@ -59,7 +59,7 @@ if(LEEWAY_BUILD_TESTS)
   endforeach()
   foreach(tool fixed_wing_loop fault_table)
     leeway_cli_test(NAME "${tool} unknown wind source" TOOL ${tool} ARGS --wind none,wind_ekff --out @OUT@ EXIT 2
-      STDERR "${tool}: --wind: wind_ekff not in [{]none,triangle,wind_ekf,")
+      STDERR "${tool}: --wind: wind_ekff not in [{]none,triangle,px4_ekf2,wind_ekf,")
     leeway_cli_test(NAME "${tool} unknown guidance law" TOOL ${tool} ARGS --guidance npfg,pid --out @OUT@ EXIT 2
       STDERR "--guidance: pid not in")
     leeway_cli_test(NAME "${tool} unknown scenario" TOOL ${tool} ARGS --scenario windy --out @OUT@ EXIT 2
@@ -78,7 +78,7 @@ if(LEEWAY_BUILD_TESTS)
   endforeach()
   # --help lists every valid name and the defaults.
   leeway_cli_test(NAME "fixed_wing_loop --help lists names and defaults" TOOL fixed_wing_loop ARGS --help EXIT 0
-    STDOUT "none,triangle,wind_ekf,gnss_only,tracker_paper,tracker_engineered,tracker_warm,oracle.*default: none,triangle,wind_ekf,gnss_only,tracker_paper,tracker_engineered,tracker_warm,oracle.*--seeds.*default: 10.*--first-seed.*default: 1")
+    STDOUT "none,triangle,px4_ekf2,wind_ekf,gnss_only,tracker_paper,tracker_engineered,tracker_warm,oracle.*default: none,triangle,px4_ekf2,wind_ekf,gnss_only,tracker_paper,tracker_engineered,tracker_warm,oracle.*--seeds.*default: 10.*--first-seed.*default: 1")
   leeway_cli_test(NAME "fixed_wing_loop --help lists the scenarios" TOOL fixed_wing_loop ARGS --help EXIT 0
     STDOUT "gentle,strong,crosswind,excess,pitot-blocked,gnss-outage,biased-sensors,no-pitot.*default: gentle[)]")
   leeway_cli_test(NAME "crab_table --help says toward" TOOL crab_table ARGS --help EXIT 0

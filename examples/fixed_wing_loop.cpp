@@ -1,7 +1,8 @@
 // fixed_wing_loop: the main demo. Flies survey scenarios with each wind source and guidance
 // law over several seeds, prints a table like the paper's (mean deviation from the route per
-// configuration, and its change against the air-data WindEkf on the same guidance law, which
-// is what stock PX4 flies), and writes into --out (docs/tools.md):
+// configuration, and its change against px4_ekf2 on the same guidance law, the EKF2-like wind
+// stock PX4 flies NPFG with; a reduced filter, not checked against EKF2's own outputs), and
+// writes into --out (docs/tools.md):
 //   results_<scenario>.md / .csv              the table
 //   <scenario>_<guidance>_<wind>_seed<S>.csv  the 10 Hz log of each logged run (--log-seeds)
 //   <scenario>_<guidance>_seed<S>_route.svg   the route and one flown track (first seed)
@@ -55,7 +56,7 @@ std::string markdown_table(const Scenario& sc, const std::vector<CellResult>& ce
   for (const auto& c : cells) {
     if (c.config.scenario != sc.name) continue;
     double pct = 0;
-    md += std::string("| ") + to_string(c.config.guidance) + " | " + to_string(c.config.wind) + " | " +
+    md += std::string("| ") + to_string(c.config.guidance) + " | " + wind_source_label(c.config.wind) + " | " +
           format_fixed(c.deviation_true.mean, 2) + " +- " + format_fixed(c.deviation_true.ci95, 2) + " | " +
           format_fixed(c.deviation_own.mean, 2) + " +- " + format_fixed(c.deviation_own.ci95, 2) + " | " +
           change_text(cells, c, &pct) + " | " + format_fixed(c.altitude_rms.mean, 2) + " | " + format_fixed(c.wind_rms.mean, 2) +

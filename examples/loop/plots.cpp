@@ -64,7 +64,8 @@ Figure small_multiples(std::string title) {
 const char* wind_source_color(WindSource w) {
   // Okabe & Ito (2008), "Color Universal Design", plus a grey for no estimate; the yellow of
   // the palette is left out (too pale for a line on white). The two tracker forms are the
-  // palette's most distant pair (orange / blue), the baseline WindEkf its vermillion.
+  // palette's most distant pair (orange / blue), the airspeed selector's WindEkf its vermillion,
+  // the EKF2-like baseline (px4_ekf2) the wine of Tol's muted palette.
   switch (w) {
     case WindSource::none: return "#999999";
     case WindSource::triangle: return "#56B4E9";
@@ -74,6 +75,7 @@ const char* wind_source_color(WindSource w) {
     case WindSource::tracker_engineered: return "#0072B2";
     case WindSource::tracker_warm: return "#CC79A7";
     case WindSource::oracle: return "#000000";
+    case WindSource::px4_ekf2: return "#882255";
   }
   return "#999999";
 }

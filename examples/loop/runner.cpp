@@ -57,10 +57,19 @@ const std::vector<GuidanceLaw>& all_guidance_laws() {
 
 const std::vector<WindSource>& all_wind_sources() {
   static const std::vector<WindSource> v{WindSource::none,          WindSource::triangle,
-                                         WindSource::wind_ekf,      WindSource::gnss_only,
-                                         WindSource::tracker_paper, WindSource::tracker_engineered,
-                                         WindSource::tracker_warm,  WindSource::oracle};
+                                         WindSource::px4_ekf2,      WindSource::wind_ekf,
+                                         WindSource::gnss_only,     WindSource::tracker_paper,
+                                         WindSource::tracker_engineered, WindSource::tracker_warm,
+                                         WindSource::oracle};
   return v;
+}
+
+std::string wind_source_label(WindSource w) {
+  // No EKF2 reference outputs exist here: "EKF2-like" says the px4_ekf2 row is a reduced
+  // filter with EKF2's fusion logic and parameters, not EKF2 itself.
+  if (w == WindSource::px4_ekf2) return std::string(to_string(w)) + " (stock PX4, EKF2-like)";
+  if (w == WindSource::wind_ekf) return std::string(to_string(w)) + " (PX4 airspeed selector's WindEstimator)";
+  return to_string(w);
 }
 
 RunResult run(const RunConfig& cfg, std::vector<LogRow>* log) { return run(make_scenario(cfg.scenario), cfg, log); }

@@ -13,9 +13,10 @@
 
 namespace leeway::loop {
 
-/// The baseline of the paper's claim: what stock PX4 flies (an air-data wind estimator on the
-/// same guidance law).
-constexpr WindSource kBaselineWindSource = WindSource::wind_ekf;
+/// The baseline of the paper's claim: what stock PX4 flies, the EKF2-like wind NPFG receives
+/// from the `wind` topic (px4_ekf2, a reduced filter: there are no EKF2 reference outputs here),
+/// on the same guidance law. The airspeed selector's estimator (wind_ekf) is a second PX4 row.
+constexpr WindSource kBaselineWindSource = WindSource::px4_ekf2;
 
 using LoopAutopilot = Autopilot<double, kMaxSegments>;
 
@@ -71,5 +72,9 @@ WindSource parse_wind_source(const std::string& s);
 /// All guidance laws and all wind sources, in table order.
 const std::vector<GuidanceLaw>& all_guidance_laws();
 const std::vector<WindSource>& all_wind_sources();
+/// The name of a wind source as the tables show it: the CLI name, with what PX4 module it
+/// stands for where it stands for one ("px4_ekf2 (stock PX4, EKF2-like)", "wind_ekf (PX4
+/// airspeed selector's WindEstimator)").
+std::string wind_source_label(WindSource w);
 
 }  // namespace leeway::loop

@@ -1,6 +1,9 @@
 #include "wind_replay.hpp"
 
+#include <algorithm>
+
 #include "leeway/core/rotation.hpp"
+#include "leeway/wind/ekf2_wind.hpp"
 #include "leeway/wind/wind_triangle.hpp"
 #include "leeway/wind/gnss_wind_estimator.hpp"
 #include "leeway/wind/spsa_wind_tracker.hpp"
@@ -61,7 +64,7 @@ WindTrack zero_wind(const FlightLog& f) {
 
 WindTrack wind_ekf(const FlightLog& f) {
   // PX4's cycle: predict, fuse the true airspeed and a synthetic zero sideslip, each sample.
-  WindTrack w{"wind_ekf", "leeway WindEkf (PX4 defaults)", {}, {}, {}, {}};
+  WindTrack w{"wind_ekf", "PX4 airspeed selector's WindEstimator (leeway WindEkf)", {}, {}, {}, {}};
   WindEkf<double> ekf;
   for (std::size_t i = 0; i < f.size(); ++i) {
     if (ekf.initialized()) (void)ekf.predict(f.dt);
@@ -70,6 +73,32 @@ WindTrack wind_ekf(const FlightLog& f) {
     if (f.fault[i] == 0 && f.tas[i] > 5.0) {
       (void)ekf.fuse_airspeed(vg, q, f.tas[i]);
       if (ekf.initialized()) (void)ekf.fuse_sideslip(vg, q);
+    }
+    const Vector2<double> e = ekf.initialized() ? ekf.wind() : Vector2<double>::Zero();
+    w.n.push_back(e(0));
+    w.e.push_back(e(1));
+  }
+  return w;
+}
+
+WindTrack px4_ekf2(const FlightLog& f) {
+  // The autopilot's px4_ekf2 cycle at every sample: predict on the logged body rates' yaw rate,
+  // then GNSS velocity, true airspeed (above EKF2_ARSP_THR) and the synthetic sideslip.
+  WindTrack w{"px4_ekf2", "stock PX4, EKF2-like (leeway Ekf2Wind; not EKF2's own output)", {}, {}, {}, {}};
+  Ekf2Wind<double> ekf;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double cp = std::cos(f.pitch[i]);
+    const double yaw_rate = cp > 0.1 ? (f.q[i] * std::sin(f.roll[i]) + f.r[i] * std::cos(f.roll[i])) / cp : 0.0;
+    if (ekf.initialized()) (void)ekf.predict(f.dt, std::max(-10.0, std::min(10.0, yaw_rate)));
+    if (f.fault[i] == 0) {
+      const Vector3<double> vg(f.gps_vn[i], f.gps_ve[i], f.vd[i]);
+      if (!ekf.initialized()) {
+        if (f.tas[i] > ekf.params().airspeed_threshold) (void)ekf.init(vg, f.yaw[i], f.tas[i]);
+      } else {
+        (void)ekf.fuse_gnss_velocity(Vector2<double>(vg.head<2>()));
+        (void)ekf.fuse_airspeed(f.tas[i], f.vd[i]);
+        (void)ekf.fuse_sideslip(quat_from_euler(Euler<double>{f.roll[i], f.pitch[i], f.yaw[i]}), f.vd[i]);
+      }
     }
     const Vector2<double> e = ekf.initialized() ? ekf.wind() : Vector2<double>::Zero();
     w.n.push_back(e(0));
@@ -125,6 +154,7 @@ std::vector<WindTrack> all_estimators(const FlightLog& f) {
     out.push_back(pitot_triangle(f));
     out.push_back(low_pass(f, 10.0));
     out.push_back(low_pass(f, 30.0));
+    out.push_back(px4_ekf2(f));
     out.push_back(wind_ekf(f));
   }
   out.push_back(gnss_only(f));

@@ -45,8 +45,10 @@ WindTrack low_pass(const FlightLog& f, double tau_s);
 WindTrack autopilot_wind(const FlightLog& f);
 /// Zero wind.
 WindTrack zero_wind(const FlightLog& f);
-/// leeway's WindEkf with PX4's defaults (airspeed + synthetic sideslip at every sample).
+/// leeway's WindEkf, the PX4 airspeed selector's estimator (airspeed + synthetic sideslip at every sample).
 WindTrack wind_ekf(const FlightLog& f);
+/// leeway's EKF2-like wind (Ekf2Wind), the px4_ekf2 source's cycle at every sample.
+WindTrack px4_ekf2(const FlightLog& f);
 /// leeway's GNSS-only estimator (wind and airspeed from turns), with its airspeed.
 WindTrack gnss_only(const FlightLog& f);
 /// leeway's engineered SPSA tracker with its default parameters.

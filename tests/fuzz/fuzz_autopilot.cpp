@@ -39,7 +39,9 @@ void run(leeway::fuzz::Input& in) {
   Ap ap;
   typename Ap::Params params;
   params.guidance = static_cast<GuidanceLaw>(in.range(0, 2));
-  params.wind_source = static_cast<WindSource>(in.range(0, 2));
+  // none, triangle, wind_ekf, or the EKF2-like px4_ekf2.
+  const int source = in.range(0, 3);
+  params.wind_source = source == 3 ? WindSource::px4_ekf2 : static_cast<WindSource>(source);
   if (in.boolean()) params.cruise_airspeed = in.scalar<S>(S(30));
   if (in.boolean()) params.triangle_time_constant = in.scalar<S>(S(20));
   if (in.boolean()) params.max_dt = in.scalar<S>(S(1));

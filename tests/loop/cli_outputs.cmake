@@ -1,6 +1,6 @@
 # fixed_wing_loop's outputs (docs/tools.md): one log per logged run named by scenario,
 # guidance law, wind source and seed; a unit (or a kind) at the end of every CSV column name;
-# the results table in --out as markdown and CSV; each SVG under 200 KB with all eight wind
+# the results table in --out as markdown and CSV; each SVG under 200 KB with all nine wind
 # sources; nothing but results on stdout.
 #   -DTOOL=<fixed_wing_loop> -DWORK=<dir>
 file(REMOVE_RECURSE "${WORK}")
@@ -10,14 +10,14 @@ execute_process(COMMAND "${TOOL}" --scenario gentle --guidance npfg --seeds 2 --
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fixed_wing_loop failed (${rc}): ${err}")
 endif()
-set(winds none triangle wind_ekf gnss_only tracker_paper tracker_engineered tracker_warm oracle)
+set(winds none triangle px4_ekf2 wind_ekf gnss_only tracker_paper tracker_engineered tracker_warm oracle)
 set(unit_regex "_(s|m|rad|deg|mps|mps2|pct|idx|flag|count|name)$")
 set(expected "")
 foreach(w IN LISTS winds)
   foreach(seed 3 4)
     list(APPEND expected "gentle_npfg_${w}_seed${seed}.csv")
   endforeach()
-  if(NOT out MATCHES "\\| npfg \\| ${w} \\| [0-9]")
+  if(NOT out MATCHES "\\| npfg \\| ${w}( \\([^|]*\\))? \\| [0-9]")
     message(FATAL_ERROR "no table row for ${w} on stdout:\n${out}")
   endif()
 endforeach()
@@ -49,8 +49,8 @@ foreach(f IN LISTS written)
     endforeach()
     list(LENGTH lines rows)
     if(f MATCHES "^results_")
-      if(NOT rows EQUAL 9)
-        message(FATAL_ERROR "${f}: ${rows} lines, expected a header and 8 rows")
+      if(NOT rows EQUAL 10)
+        message(FATAL_ERROR "${f}: ${rows} lines, expected a header and 9 rows")
       endif()
     elseif(rows LESS 3000)
       message(FATAL_ERROR "${f}: ${rows} lines, expected a 10 Hz log of a whole survey")

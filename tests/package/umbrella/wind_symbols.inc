@@ -1,6 +1,7 @@
 // One name from every header leeway/wind.hpp promises (see core_symbols.inc).
 namespace uses_wind {
 using air_density = leeway::Isa<double>;                            // wind/air_density.hpp
+using ekf2_wind = leeway::Ekf2Wind<double>;                         // wind/ekf2_wind.hpp
 using gnss_wind_estimator = leeway::GnssWindEstimator<double>;      // wind/gnss_wind_estimator.hpp
 using spsa_wind_tracker = leeway::SpsaWindTracker<double>;          // wind/spsa_wind_tracker.hpp
 using wind_ekf = leeway::WindEkf<double>;                           // wind/wind_ekf.hpp
