@@ -543,6 +543,10 @@ RowResult ap_step_ekf() {
   return ap_step_row<S, WindSource::wind_ekf>("Autopilot::step (wind_ekf)");
 }
 template <class S>
+RowResult ap_step_px4_ekf2() {
+  return ap_step_row<S, WindSource::px4_ekf2>("Autopilot::step (px4_ekf2)");
+}
+template <class S>
 RowResult ap_step_tracker() {
   return ap_step_row<S, WindSource::tracker_engineered>("Autopilot::step (tracker_engineered)");
 }
@@ -575,6 +579,7 @@ void add_autopilot_rows(Table& t) {
   RB_BOTH(t, ap_set_mission_row);
   RB_BOTH(t, ap_step_ekf);
   RB_BOTH(t, ap_step_tracker);
+  RB_BOTH(t, ap_step_px4_ekf2);
 }
 
 }  // namespace rb

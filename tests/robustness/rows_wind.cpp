@@ -1,7 +1,8 @@
 // Bad-input rows of the wind layer: the 2-D / 3-D triangle, air density and airspeed
-// conversions, WindEkf, GnssWindEstimator, SpsaWindTracker (paper and engineered forms).
+// conversions, WindEkf, Ekf2Wind, GnssWindEstimator, SpsaWindTracker (paper and engineered forms).
 #include "leeway/core/rotation.hpp"
 #include "leeway/wind/air_density.hpp"
+#include "leeway/wind/ekf2_wind.hpp"
 #include "leeway/wind/gnss_wind_estimator.hpp"
 #include "leeway/wind/spsa_wind_tracker.hpp"
 #include "leeway/wind/wind_ekf.hpp"
@@ -526,6 +527,137 @@ RowResult tracker_step_engineered() {
   return tracker_step_row<S, TrackerForm::engineered>();
 }
 
+// ---- Ekf2Wind
+
+template <class S>
+Observed ekf2_state(const Ekf2Wind<S>& f) {
+  Observed o;
+  put(o, f.state(), f.covariance(), f.initialized() ? 1.0 : 0.0);
+  return o;
+}
+
+template <class S>
+void ekf2_setup(Ekf2Wind<S>& f) {
+  // Started from a first reading, then two seconds of consistent flight; the last prediction
+  // makes the synthetic sideslip due.
+  const Vector3<S> vg(S(18), S(3), S(0));
+  (void)f.init(vg, S(0.1), S(16.7));
+  for (int i = 0; i < 20; ++i) {
+    (void)f.predict(S(0.1), S(0));
+    (void)f.fuse_gnss_velocity(Vector2<S>(S(18), S(3)));
+    (void)f.fuse_airspeed(S(16.6) + S(0.01) * S(i), S(0));
+    (void)f.fuse_sideslip(attitude(S(0.1)), S(0));
+  }
+  (void)f.predict(S(0.2), S(0));
+}
+
+template <class S>
+RowResult ekf2_set_params_row() {
+  using P = typename Ekf2Wind<S>::Params;
+  struct T {
+    Ekf2Wind<S> f{};
+  };
+  struct A {
+    P p{};
+  };
+  return Row<T, A>("wind", "Ekf2Wind::set_params", "wind/ekf2_wind.hpp", [](T& t) { ekf2_setup(t.f); }, A{},
+                   [](T& t, const A& a) { return t.f.set_params(a.p); })
+      .observe([](const T& t) { return ekf2_state(t.f); })
+      .bad(c_params, [](A& a) { a.p.airspeed_noise = S(0); })
+      .bad(c_params, [](A& a) { a.p.airspeed_gate = std::numeric_limits<S>::quiet_NaN(); })
+      .bad(c_params, [](A& a) { a.p.sideslip_gate = S(0.5); })
+      .bad(c_params, [](A& a) { a.p.airspeed_max = S(3); })
+      .bad(c_params, [](A& a) { a.p.dt_max = S(-1); })
+      .run();
+}
+
+template <class S>
+RowResult ekf2_init_row() {
+  struct T {
+    Ekf2Wind<S> f{};
+  };
+  struct A {
+    Vector3<S> vg = Vector3<S>(S(18), S(3), S(0));
+    S yaw = S(0.1);
+    S tas = S(16.7);
+  };
+  return Row<T, A>("wind", "Ekf2Wind::init", "wind/ekf2_wind.hpp", [](T&) {}, A{},
+                   [](T& t, const A& a) { return t.f.init(a.vg, a.yaw, a.tas); })
+      .observe([](const T& t) { return ekf2_state(t.f); })
+      .nonfinite({[](A& a, double v) { a.vg(0) = S(v); }, [](A& a, double v) { a.yaw = S(v); },
+                  [](A& a, double v) { a.tas = S(v); }})
+      // 0 m/s means "no airspeed": the start from sideslip alone (zero wind, 1 m/s sd).
+      .airspeed([](A& a, double v) { a.tas = S(v); }, reject, accept, reject)
+      .run();
+}
+
+template <class S>
+RowResult ekf2_predict_row() {
+  struct T {
+    Ekf2Wind<S> f{};
+  };
+  struct A {
+    S dt = S(0.1);
+    S yaw_rate = S(0.2);
+  };
+  return Row<T, A>("wind", "Ekf2Wind::predict", "wind/ekf2_wind.hpp", [](T& t) { ekf2_setup(t.f); }, A{},
+                   [](T& t, const A& a) { return t.f.predict(a.dt, a.yaw_rate); })
+      .observe([](const T& t) { return ekf2_state(t.f); })
+      .nonfinite({[](A& a, double v) { a.dt = S(v); }, [](A& a, double v) { a.yaw_rate = S(v); }})
+      .dt([](A& a, double v) { a.dt = S(v); }, accept, reject)
+      .run();
+}
+
+template <class S>
+RowResult ekf2_fuse_gnss_velocity_row() {
+  struct T {
+    Ekf2Wind<S> f{};
+  };
+  struct A {
+    Vector2<S> v = Vector2<S>(S(18), S(3));
+  };
+  return Row<T, A>("wind", "Ekf2Wind::fuse_gnss_velocity", "wind/ekf2_wind.hpp", [](T& t) { ekf2_setup(t.f); }, A{},
+                   [](T& t, const A& a) { return t.f.fuse_gnss_velocity(a.v); })
+      .observe([](const T& t) { return ekf2_state(t.f); })
+      .nonfinite({[](A& a, double v) { a.v(0) = S(v); }, [](A& a, double v) { a.v(1) = S(v); }})
+      .run();
+}
+
+template <class S>
+RowResult ekf2_fuse_airspeed_row() {
+  struct T {
+    Ekf2Wind<S> f{};
+  };
+  struct A {
+    S tas = S(16.75);
+    S vd = S(0);
+  };
+  return Row<T, A>("wind", "Ekf2Wind::fuse_airspeed", "wind/ekf2_wind.hpp", [](T& t) { ekf2_setup(t.f); }, A{},
+                   [](T& t, const A& a) { return t.f.fuse_airspeed(a.tas, a.vd); })
+      .observe([](const T& t) { return ekf2_state(t.f); })
+      .nonfinite({[](A& a, double v) { a.tas = S(v); }, [](A& a, double v) { a.vd = S(v); }})
+      // 0 m/s is below EKF2_ARSP_THR: not fused (not_observable).
+      .airspeed([](A& a, double v) { a.tas = S(v); }, reject, reject, reject)
+      .run();
+}
+
+template <class S>
+RowResult ekf2_fuse_sideslip_row() {
+  struct T {
+    Ekf2Wind<S> f{};
+  };
+  struct A {
+    Quaternion<S> q = attitude(S(0.1));
+    S vd = S(0);
+  };
+  return Row<T, A>("wind", "Ekf2Wind::fuse_sideslip", "wind/ekf2_wind.hpp", [](T& t) { ekf2_setup(t.f); }, A{},
+                   [](T& t, const A& a) { return t.f.fuse_sideslip(a.q, a.vd); })
+      .observe([](const T& t) { return ekf2_state(t.f); })
+      .nonfinite({[](A& a, double v) { a.q.w() = S(v); }, [](A& a, double v) { a.vd = S(v); }})
+      .bad(c_quat, [](A& a) { a.q = Quaternion<S>(S(0), S(0), S(0), S(0)); })
+      .run();
+}
+
 }  // namespace
 
 void add_wind_rows(Table& t) {
@@ -543,6 +675,12 @@ void add_wind_rows(Table& t) {
   RB_BOTH(t, wind_ekf_fuse_airspeed_row);
   RB_BOTH(t, wind_ekf_fuse_sideslip_row);
   RB_BOTH(t, wind_ekf_fuse_angle_of_attack_row);
+  RB_BOTH(t, ekf2_set_params_row);
+  RB_BOTH(t, ekf2_init_row);
+  RB_BOTH(t, ekf2_predict_row);
+  RB_BOTH(t, ekf2_fuse_gnss_velocity_row);
+  RB_BOTH(t, ekf2_fuse_airspeed_row);
+  RB_BOTH(t, ekf2_fuse_sideslip_row);
   RB_BOTH(t, gnss_set_params_row);
   RB_BOTH(t, gnss_predict_row);
   RB_BOTH(t, gnss_update_row);
