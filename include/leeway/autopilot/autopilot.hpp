@@ -605,8 +605,9 @@ class Autopilot {
   // GNSS velocity's.
   template <bool Present = Features::px4_ekf2, std::enable_if_t<Present, int> = 0>
   LEEWAY_AUTOPILOT_NOINLINE Status wind_from_px4_ekf2(const Readings& in, Scalar dt) noexcept {
-    const Scalar sr = std::sin(in.attitude.roll), cr = std::cos(in.attitude.roll);
-    const Scalar cp = std::cos(in.attitude.pitch);
+    const SinCos<Scalar> roll = fast_sin_cos(in.attitude.roll);
+    const Scalar sr = roll.sin, cr = roll.cos;
+    const Scalar cp = fast_cos(in.attitude.pitch);
     const Scalar yaw_rate = cp > Scalar(0.1f) ? (in.body_rates(1) * sr + in.body_rates(2) * cr) / cp : Scalar(0);
     if (ekf2_.initialized()) (void)ekf2_.predict(dt, clamp(yaw_rate, Scalar(-10), Scalar(10)));
     if (!in.gnss_valid || !in.gnss_fresh || !in.attitude_valid) return Status::not_observable;
@@ -683,7 +684,8 @@ class Autopilot {
   // y += k (x - y) carries P' = (1 - k)^2 P + k^2 R, started at R.
   Vector2<Scalar> lowpassed_triangle_variance(const Readings& in, Scalar k) noexcept {
     if (!(in.gnss_valid && in.gnss_fresh && in.attitude_valid && in.airspeed_valid)) return triangle_variance_;
-    const Scalar c = std::cos(in.attitude.yaw), s = std::sin(in.attitude.yaw);
+    const SinCos<Scalar> yaw = fast_sin_cos(in.attitude.yaw);
+    const Scalar c = yaw.cos, s = yaw.sin;
     const Scalar across = in.airspeed * in.airspeed * params_.triangle_noise(1);
     const Vector2<Scalar> r(params_.triangle_noise(0) + across * s * s + params_.triangle_noise(2) * c * c,
                             params_.triangle_noise(0) + across * c * c + params_.triangle_noise(2) * s * s);

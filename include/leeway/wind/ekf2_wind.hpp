@@ -87,13 +87,15 @@ struct Ekf2TurnProcess {
   Scalar yaw_rate{0};  ///< [rad/s]
   /// v' = w + Rot(yaw_rate dt) (v - w), w' = w.
   Vector<Scalar, 4> propagate(const Vector<Scalar, 4>& x, Scalar dt) const noexcept {
-    const Scalar a = yaw_rate * dt, c = std::cos(a), s = std::sin(a);
+    const SinCos<Scalar> sc = fast_sin_cos(yaw_rate * dt);
+    const Scalar c = sc.cos, s = sc.sin;
     const Scalar rn = x(0) - x(2), re = x(1) - x(3);
     return Vector<Scalar, 4>(x(2) + c * rn - s * re, x(3) + s * rn + c * re, x(2), x(3));
   }
   /// [[Rot, I - Rot], [0, I]].
   Eigen::Matrix<Scalar, 4, 4> jacobian(const Vector<Scalar, 4>&, Scalar dt) const noexcept {
-    const Scalar a = yaw_rate * dt, c = std::cos(a), s = std::sin(a);
+    const SinCos<Scalar> sc = fast_sin_cos(yaw_rate * dt);
+    const Scalar c = sc.cos, s = sc.sin;
     Eigen::Matrix<Scalar, 4, 4> f = Eigen::Matrix<Scalar, 4, 4>::Identity();
     f(0, 0) = c;
     f(0, 1) = -s;
@@ -238,7 +240,8 @@ class Ekf2Wind {
     if (from_airspeed) {
       // w = v - V (cos, sin)(yaw): dw/dv = I, dw/dyaw = V (sin, -cos), dw/dV = -(cos, sin).
       // The sideslip adds to the heading variance (the air velocity's direction is yaw + beta).
-      const Scalar c = std::cos(yaw), s = std::sin(yaw);
+      const SinCos<Scalar> sc = fast_sin_cos(yaw);
+      const Scalar c = sc.cos, s = sc.sin;
       const Scalar v2 = true_airspeed * true_airspeed;
       const Scalar across = (params_.heading_variance + params_.reset_sideslip_variance) * v2;
       const Scalar along = params_.airspeed_noise * params_.airspeed_noise;
