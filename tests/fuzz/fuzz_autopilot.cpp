@@ -1,7 +1,9 @@
 // Fuzz harness: the autopilot step (autopilot/autopilot.hpp) over a two-segment mission (a line
-// and an arc), every guidance law and wind source. Bytes -> parameters, then a sequence of
+// and an arc), every guidance law and the wind sources none, triangle, wind_ekf and px4_ekf2.
+// Bytes -> parameters, then a sequence of
 // steps with decoded readings (attitude, rates, GNSS with validity and age, airspeed, baro,
-// oracle wind) and time steps. Asserts: on ok every command and published value is finite; a
+// oracle wind) and time steps. Asserts: on ok every command and published value is finite (the
+// wind variance also non-negative); a
 // rejected step (non-finite reading, bad dt) leaves the position filter bit for bit; the
 // position filter's covariance stays finite, symmetric, with a non-negative diagonal.
 #include <cstdint>
@@ -85,6 +87,7 @@ void run(leeway::fuzz::Input& in) {
     if (st == Status::ok) {
       LEEWAY_FUZZ_CHECK(std::isfinite(out.roll) && std::isfinite(out.climb_rate) && std::isfinite(out.airspeed));
       LEEWAY_FUZZ_CHECK(finite(out.wind) && finite(out.position) && finite(out.velocity));
+      LEEWAY_FUZZ_CHECK(finite(out.wind_variance) && (out.wind_variance.array() >= S(0)).all());
       LEEWAY_FUZZ_CHECK(std::isfinite(out.cross_track) && std::isfinite(out.course_command) &&
                         std::isfinite(out.time_in_segment));
       LEEWAY_FUZZ_CHECK(out.segment >= 0 && out.segment < 2);
