@@ -16,14 +16,16 @@ namespace {
 // warm tracker; NPFG.
 using StepFeatures = AutopilotFeatures<WindSourceSet<WindSource::triangle, WindSource::wind_ekf, WindSource::tracker_warm>,
                                        GuidanceLawSet<GuidanceLaw::npfg>>;
-// Another selection: the vector field with the GNSS-only estimator and the paper tracker.
-using OtherFeatures = AutopilotFeatures<WindSourceSet<WindSource::gnss_only, WindSource::tracker_paper>,
+// Another selection: the vector field with the GNSS-only estimator, the paper tracker and the
+// EKF2-like wind.
+using OtherFeatures = AutopilotFeatures<WindSourceSet<WindSource::gnss_only, WindSource::tracker_paper, WindSource::px4_ekf2>,
                                         GuidanceLawSet<GuidanceLaw::vector_field, GuidanceLaw::l1>>;
 
 template <class S>
 bool same(const AutopilotOutput<S>& a, const AutopilotOutput<S>& b) {
   return a.roll == b.roll && a.climb_rate == b.climb_rate && a.airspeed == b.airspeed &&
-         (a.wind.array() == b.wind.array()).all() && (a.position.array() == b.position.array()).all() &&
+         (a.wind.array() == b.wind.array()).all() && (a.wind_variance.array() == b.wind_variance.array()).all() &&
+         (a.position.array() == b.position.array()).all() &&
          (a.velocity.array() == b.velocity.array()).all() && a.cross_track == b.cross_track &&
          a.course_command == b.course_command && a.segment == b.segment && a.imaging == b.imaging &&
          a.time_in_segment == b.time_in_segment && a.finished == b.finished && a.wind_status == b.wind_status &&
@@ -106,7 +108,7 @@ TEMPLATE_TEST_CASE("autopilot features: a reduced autopilot flies its selection 
     CHECK(ok > 890);  // all but the first step (no fix before it) guide
   }
   for (GuidanceLaw law : {GuidanceLaw::vector_field, GuidanceLaw::l1}) {
-    for (WindSource source : {WindSource::gnss_only, WindSource::tracker_paper}) {
+    for (WindSource source : {WindSource::gnss_only, WindSource::tracker_paper, WindSource::px4_ekf2}) {
       INFO("law " << to_string(law) << ", source " << to_string(source));
       int ok = 0;
       CHECK(differing_steps<S, OtherFeatures>(law, source, 600, ok) == 0);
@@ -134,7 +136,7 @@ TEMPLATE_TEST_CASE("autopilot features: an unselected law or source is rejected 
     CHECK(ap.set_params(q) == Status::not_compiled_in);
   }
   for (WindSource source : {WindSource::none, WindSource::gnss_only, WindSource::tracker_paper,
-                            WindSource::tracker_engineered, WindSource::oracle}) {
+                            WindSource::tracker_engineered, WindSource::oracle, WindSource::px4_ekf2}) {
     typename Reduced::Params q = p;
     q.wind_source = source;
     q.cruise_airspeed = S(20);
