@@ -261,6 +261,40 @@ TEMPLATE_TEST_CASE("WindEkf: NaN and out-of-range inputs leave the state unchang
   CHECK(f.params().airspeed_gate == S(3));
 }
 
+TEMPLATE_TEST_CASE("WindEkf px4_v114(): no clip at initialization, the diagonal clipped after a fusion, noise once per second",
+                   "[wind][wind_ekf]", float, double) {
+  using S = TestType;
+  WindEkf<S> f;
+  REQUIRE(f.set_params(WindEkf<S>::Params::px4_v114()) == Status::ok);
+  // Heading north at 30 m/s through the air, 2 m/s of wind toward north: by hand, P00 =
+  // 0.25 + 1.96 (GNSS velocity + airspeed along the heading), P11 = 0.25 + 30^2 (15 deg)^2
+  // across it (61.93, above the cap of 25), P22 = 0.
+  const Vector3<S> vg(S(32), S(0), S(0));
+  const Quaternion<S> q = Quaternion<S>::Identity();
+  REQUIRE(f.fuse_airspeed(vg, q, S(30)) == Status::ok);
+  CHECK(f.wind()(0) == Approx(2.0).margin(1e-5));
+  CHECK(f.covariance()(0, 0) == Approx(2.21).epsilon(1e-5));
+  CHECK(f.covariance()(1, 1) == Approx(0.25 + 900.0 * 0.0685389).epsilon(1e-5));
+  CHECK(f.covariance()(2, 2) == S(0));
+  // The zero sideslip takes 26.8 off P11 (61.93^2 / 900 / (61.93 / 900 + 0.09)): 35.1, clipped to 25.
+  REQUIRE(f.fuse_sideslip(vg, q) == Status::ok);
+  CHECK(f.covariance()(1, 1) == S(25));
+  const Vector3<S> x = f.state();
+  const Eigen::Matrix<S, 3, 3> p = f.covariance();
+  // Bad steps are rejected with nothing changed, the clock included.
+  CHECK(f.predict(std::numeric_limits<S>::quiet_NaN()) == Status::rejected_non_finite);
+  CHECK(f.predict(S(0)) == Status::rejected_bad_dt);
+  CHECK(f.predict(S(2)) == Status::rejected_bad_dt);
+  CHECK(f.state() == x);
+  CHECK(f.covariance() == p);
+  // The first predict starts the clock; 0.9 s later still no noise; at 1 s the noise of 1 s.
+  for (int i = 0; i < 10; ++i) REQUIRE(f.predict(S(0.1f)) == Status::ok);
+  CHECK(f.covariance() == p);
+  REQUIRE(f.predict(S(0.1f)) == Status::ok);
+  CHECK(f.covariance()(0, 0) - p(0, 0) == Approx(1e-4).margin(1e-6));  // float: 2.21 has an ulp of 2.4e-7
+  CHECK(f.covariance()(2, 2) - p(2, 2) == Approx(1e-8).epsilon(1e-3));
+}
+
 TEMPLATE_TEST_CASE("GNSS-only wind: 5 m/s recovered within 1 m/s after one orbit; not observable on a straight line",
                    "[wind][gnss_wind]", float, double) {
   using S = TestType;

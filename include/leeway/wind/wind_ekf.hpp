@@ -7,10 +7,14 @@
 // WindEkf<Scalar, true> adds the vertical wind w_d as a fourth state, observable through an
 // angle of attack (tan alpha = b_z / b_x, Lenschow's vane form): from a vane, or the trim
 // angle of attack as a synthetic reading; without one w_d is not observable (its variance grows).
+// Params{} are leeway's values; Params::px4_v114() reproduces PX4 v1.14's WindEstimator as
+// AirspeedValidator runs it (tested on PX4's own outputs, tests/wind/wind_ekf_px4_test.cpp).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
 #include "leeway/core/angles.hpp"
@@ -119,27 +123,43 @@ class WindEkf {
   using State = Vector<Scalar, size>;
   using Covariance = Eigen::Matrix<Scalar, size, size>;
 
-  /// Parameters; defaults from PX4 v1.14 (airspeed_selector / wind_estimator parameters)
-  /// where it has one.
+  /// Parameters. The defaults are leeway's; where PX4 v1.14 has the same value its parameter is
+  /// named (v1.14.0 airspeed_selector defaults, src/modules/airspeed_selector/
+  /// airspeed_selector_params.c, as listed with the PX4 reference data of docs/data.md).
+  /// px4_v114() is PX4 v1.14's set.
   struct Params {
-    Scalar wind_noise_density{Scalar(0.01f)};   ///< wind random walk [m^2/s^3] (ASPD_WIND_NSD 0.1^2)
-    Scalar scale_noise_density{Scalar(1e-8f)};  ///< scale random walk [1/s] (ASPD_SCALE_NSD 1e-4^2)
+    /// Wind random walk [m^2/s^3]: 0.1 m/s per sqrt(s) (chosen; PX4 v1.14's ASPD_WIND_NSD
+    /// default 1e-2, squared, is 1e-4).
+    Scalar wind_noise_density{Scalar(0.01f)};
+    Scalar scale_noise_density{Scalar(1e-8f)};  ///< scale random walk [1/s] (ASPD_SCALE_NSD 1e-4, squared)
     Scalar airspeed_variance{Scalar(1.96f)};    ///< [m^2/s^2] (ASPD_TAS_NOISE 1.4 m/s)
     Scalar sideslip_variance{Scalar(0.0225f)};  ///< [rad^2] (0.15 rad, chosen; PX4 v1.14's ASPD_BETA_NOISE is 0.3 rad)
     Scalar airspeed_gate{Scalar(3)};            ///< [sigma] (ASPD_TAS_GATE)
     Scalar sideslip_gate{Scalar(1)};            ///< [sigma] (ASPD_BETA_GATE)
-    Scalar wind_variance_max{Scalar(25)};       ///< cap [m^2/s^2] (PX4 wind estimator)
-    Scalar scale_variance_max{Scalar(0.1f)};    ///< cap (PX4 wind estimator)
-    Scalar scale_min{Scalar(0.5f)};             ///< plausible scale range, re-initialized outside
+    Scalar wind_variance_max{Scalar(25)};       ///< cap [m^2/s^2] (PX4 v1.14 wind_estimator's value)
+    Scalar scale_variance_max{Scalar(0.1f)};    ///< cap (PX4 v1.14 wind_estimator's value)
+    /// false: a variance above its cap scales its whole row and column, at initialization,
+    /// prediction and update (leeway); true: only the diagonal is clipped, after each fusion
+    /// and never at initialization (PX4 v1.14).
+    bool clip_diagonal{false};
+    /// Plausible scale range, re-initialized outside (chosen; PX4 has none: -inf, +inf).
+    Scalar scale_min{Scalar(0.5f)};
     Scalar scale_max{Scalar(2)};
-    Scalar initial_scale_variance{Scalar(0.01f)};      ///< k sd 0.1 at initialization
+    /// k sd 0.1 at initialization (chosen; PX4 v1.14 never writes it: 0).
+    Scalar initial_scale_variance{Scalar(0.01f)};
     Scalar initial_velocity_variance{Scalar(0.25f)};   ///< GNSS velocity variance at init [m^2/s^2]
-    Scalar initial_heading_variance{Scalar(0.01f)};    ///< heading (and sideslip) variance at init [rad^2]
+    /// Heading (and sideslip) variance at init [rad^2], 2x this across the heading (chosen; PX4
+    /// v1.14's INITIAL_BETA_ERROR_DEG 15 deg is half of (15 deg)^2 here).
+    Scalar initial_heading_variance{Scalar(0.01f)};
     Scalar airspeed_min{Scalar(5)};             ///< below this no initialization or re-initialization [m/s]
     Scalar airspeed_max{Scalar(100)};           ///< above this a reading is out of range [m/s]
     Scalar dt_max{Scalar(1)};                   ///< longest prediction step [s]
-    Scalar reinit_after{Scalar(5)};             ///< continuous airspeed rejection before re-init [s]
-    Scalar frozen_after{Scalar(2)};             ///< bit-identical airspeed readings this long: fault [s]
+    /// 0: process noise at every predict(dt). > 0: predict() accumulates dt and adds the noise
+    /// of the accumulated time once it reaches this interval [s]; the first predict() after the
+    /// first initialization only starts the clock (PX4 v1.14 WindEstimator::update(): 1 s).
+    Scalar predict_interval{Scalar(0)};
+    Scalar reinit_after{Scalar(5)};             ///< continuous airspeed rejection before re-init [s] (+inf: never)
+    Scalar frozen_after{Scalar(2)};             ///< bit-identical airspeed readings this long: fault [s] (+inf: never)
     Scalar recover_after{Scalar(5)};            ///< consistent readings this long clear a fault [s]
     // The vertical wind state (VerticalWind only; PX4 has no such state, so no PX4 default).
     Scalar vertical_noise_density{Scalar(0.01f)};    ///< w_d random walk [m^2/s^3] (as the horizontal)
@@ -148,22 +168,51 @@ class WindEkf {
     Scalar aoa_variance{Scalar(0.0025f)};            ///< angle-of-attack reading, sd 0.05 rad [rad^2]
     Scalar aoa_gate{Scalar(3)};                      ///< [sigma]
 
+    /// PX4 v1.14's WindEstimator with AirspeedValidator's defaults (ASPD_WIND_NSD 1e-2,
+    /// ASPD_SCALE_NSD 1e-4, ASPD_TAS_NOISE 1.4, ASPD_BETA_NOISE 0.3, ASPD_TAS_GATE 3,
+    /// ASPD_BETA_GATE 1; caps 25 / 0.1 on the diagonal after each fusion, noise once per second,
+    /// initial scale variance 0, INITIAL_BETA_ERROR_DEG 15 deg, lpos evh 0.5 m/s): no scale
+    /// range, no frozen-reading monitor, no re-initialization from rejected readings.
+    static Params px4_v114() noexcept {
+      constexpr Scalar inf = std::numeric_limits<Scalar>::infinity();
+      Params p;
+      p.wind_noise_density = Scalar(1e-4f);
+      p.scale_noise_density = Scalar(1e-8f);
+      p.airspeed_variance = Scalar(1.96f);
+      p.sideslip_variance = Scalar(0.09f);
+      p.airspeed_gate = Scalar(3);
+      p.sideslip_gate = Scalar(1);
+      p.wind_variance_max = Scalar(25);
+      p.scale_variance_max = Scalar(0.1f);
+      p.clip_diagonal = true;
+      p.scale_min = -inf;
+      p.scale_max = inf;
+      p.initial_scale_variance = Scalar(0);
+      p.initial_velocity_variance = Scalar(0.25f);
+      p.initial_heading_variance = Scalar(0.0342694542f);  // (15 deg)^2 / 2
+      p.predict_interval = Scalar(1);
+      p.reinit_after = inf;
+      p.frozen_after = inf;
+      return p;
+    }
+
     bool valid() const noexcept {
       const bool pos = wind_noise_density >= Scalar(0) && scale_noise_density >= Scalar(0) &&
                        airspeed_variance > Scalar(0) && sideslip_variance > Scalar(0) && airspeed_gate > Scalar(0) &&
                        sideslip_gate > Scalar(0) && wind_variance_max > Scalar(0) && scale_variance_max > Scalar(0) &&
-                       initial_scale_variance > Scalar(0) && initial_velocity_variance >= Scalar(0) &&
+                       initial_scale_variance >= Scalar(0) && initial_velocity_variance >= Scalar(0) &&
                        initial_heading_variance >= Scalar(0) && dt_max > Scalar(0) && reinit_after > Scalar(0) &&
-                       frozen_after > Scalar(0) && recover_after > Scalar(0) &&
+                       frozen_after > Scalar(0) && recover_after > Scalar(0) && predict_interval >= Scalar(0) &&
                        vertical_noise_density >= Scalar(0) && vertical_variance_max > Scalar(0) &&
                        initial_vertical_variance > Scalar(0) && aoa_variance > Scalar(0) && aoa_gate > Scalar(0);
-      const bool order = Scalar(0) < scale_min && scale_min < Scalar(1) && Scalar(1) < scale_max &&
+      // The scale range may be unbounded (-inf, +inf), reinit_after and frozen_after infinite.
+      const bool order = scale_min < Scalar(1) && Scalar(1) < scale_max &&
                          Scalar(0) <= airspeed_min && airspeed_min < airspeed_max;
       return pos && order &&
              all_finite(wind_noise_density, scale_noise_density, airspeed_variance, sideslip_variance, airspeed_gate,
                         sideslip_gate, wind_variance_max, scale_variance_max, initial_scale_variance,
-                        initial_velocity_variance, initial_heading_variance, airspeed_max, dt_max, reinit_after,
-                        frozen_after, recover_after, vertical_noise_density, vertical_variance_max,
+                        initial_velocity_variance, initial_heading_variance, airspeed_max, dt_max, predict_interval,
+                        recover_after, vertical_noise_density, vertical_variance_max,
                         initial_vertical_variance, aoa_variance, aoa_gate);
     }
   };
@@ -175,9 +224,17 @@ class WindEkf {
     if (!p.valid()) return Status::invalid_params;
     typename Ekf<Scalar, size>::Params ep;
     ep.dt_max = p.dt_max;
-    ep.bounds.variance_max.template head<3>() = Vector3<Scalar>(p.wind_variance_max, p.wind_variance_max, p.scale_variance_max);
-    if constexpr (VerticalWind) ep.bounds.variance_max(3) = p.vertical_variance_max;
+    // The caps: the filter's bounds (row/column scaling), or clipped on the diagonal after each
+    // fusion (clip_diagonal); the other one +inf.
+    State caps;
+    caps.template head<3>() = Vector3<Scalar>(p.wind_variance_max, p.wind_variance_max, p.scale_variance_max);
+    if constexpr (VerticalWind) caps(3) = p.vertical_variance_max;
+    if (!p.clip_diagonal) ep.bounds.variance_max = caps;
     if (ekf_.set_params(ep) != Status::ok) return Status::invalid_params;
+    caps_.setConstant(std::numeric_limits<Scalar>::infinity());
+    if (p.clip_diagonal) caps_ = caps;
+    // 1e-4 of the interval absorbs the rounding of a sum of steps (ten 0.1 s are not 1 s).
+    noise_after_ = p.predict_interval * Scalar(0.9999f);
     params_ = p;
     process_.density.template head<3>() = Vector3<Scalar>(p.wind_noise_density, p.wind_noise_density, p.scale_noise_density);
     if constexpr (VerticalWind) process_.density(3) = p.vertical_noise_density;
@@ -202,15 +259,26 @@ class WindEkf {
     if (!(true_airspeed >= params_.airspeed_min && true_airspeed <= params_.airspeed_max)) {
       return Status::rejected_out_of_range;
     }
+    if (!ekf_.initialized()) since_noise_ = -params_.predict_interval;  // the first initialization
     return init_from_triangle(ground_velocity, yaw_from_quat(q), true_airspeed, Scalar(1));
   }
 
-  /// Propagates over dt [s]. not_initialized before the first airspeed; rejected_non_finite,
+  /// Propagates over dt [s] (with predict_interval > 0 the noise is added once the accumulated
+  /// time reaches it). not_initialized before the first airspeed; rejected_non_finite,
   /// rejected_bad_dt (dt <= 0 or > dt_max) leave the state unchanged.
   [[nodiscard]] Status predict(Scalar dt) noexcept {
     if (!ekf_.initialized()) return Status::not_initialized;
-    const Status st = ekf_.predict(process_, dt);
-    if (st == Status::ok) time_ += dt;
+    // Time since the last process noise: negative (the clock not started) only on the first
+    // call after the first initialization with predict_interval > 0, as PX4's update() then
+    // stores its reference time. The filter checks dt; the noise is that of the accumulated
+    // time once it reaches the interval (dt itself when predict_interval is 0).
+    const Scalar acc = since_noise_ < Scalar(0) ? Scalar(0) : since_noise_ + dt;
+    const bool noise = acc >= noise_after_;
+    const Status st = ekf_.predict(Walk{process_.density, noise ? acc : Scalar(0)}, dt);
+    if (st == Status::ok) {
+      time_ += dt;
+      since_noise_ = noise ? Scalar(0) : acc;
+    }
     return st;
   }
 
@@ -380,8 +448,10 @@ class WindEkf {
     return st == Status::ok ? clamp_scale() : st;
   }
 
-  /// Re-initializes the scale (keeping the wind) when it leaves [scale_min, scale_max].
+  /// After each fusion: clips the diagonal to caps_ (clip_diagonal; +inf otherwise), then
+  /// re-initializes the scale (keeping the wind) when it leaves [scale_min, scale_max].
   Status clamp_scale() noexcept {
+    ekf_.clip(caps_);
     const Scalar k = ekf_.state()(2);
     if (k >= params_.scale_min && k <= params_.scale_max) return Status::ok;
     Covariance p = ekf_.covariance();
@@ -402,13 +472,33 @@ class WindEkf {
     return ekf_.init(x, p);
   }
 
-  Ekf<Scalar, size> ekf_{};
+  /// The filter, with PX4's diagonal-only clip of the variances.
+  struct Core : Ekf<Scalar, size> {
+    void clip(const State& caps) noexcept {
+      Scalar* d = this->p_.data();
+      for (int i = 0; i < size; ++i) d[i * (size + 1)] = std::min(d[i * (size + 1)], caps(i));
+    }
+  };
+  /// The random walk of process_ over `span` instead of dt (predict_interval).
+  struct Walk {
+    static constexpr bool identity_jacobian = true;
+    static constexpr bool identity_propagation = true;
+    const State& density;
+    Scalar span;
+    State propagate(const State& x, Scalar) const noexcept { return x; }
+    State noise_diagonal(const State&, Scalar) const noexcept { return density * span; }
+  };
+
+  Core ekf_{};
   Params params_{};
   RandomWalk<Scalar, size> process_{};
   AirspeedModel<Scalar, size> airspeed_{};
   SideslipModel<Scalar, size> sideslip_{};
   struct NoModel {};
   std::conditional_t<VerticalWind, AngleOfAttackModel<Scalar>, NoModel> aoa_{};
+  State caps_ = State::Zero();  ///< diagonal caps after a fusion (clip_diagonal; +inf otherwise)
+  Scalar since_noise_{0};       ///< time since the last process noise (predict_interval); < 0: clock not started
+  Scalar noise_after_{0};       ///< since_noise_ that adds the noise (predict_interval less 1e-4 of it)
   Scalar time_{0};
   Scalar last_accept_{0};
   Scalar last_tas_{-1};
