@@ -30,6 +30,7 @@ constexpr const char* kTool = "replay_flight";
 const char* estimator_color(const std::string& key) {
   if (key == "autopilot") return kTruthColor;  // the reference of this plot
   if (key == "wind_ekf") return wind_source_color(leeway::WindSource::wind_ekf);
+  if (key == "px4_wind_estimator") return wind_source_color(leeway::WindSource::wind_ekf);
   if (key == "px4_ekf2") return wind_source_color(leeway::WindSource::px4_ekf2);
   if (key == "gnss_only") return wind_source_color(leeway::WindSource::gnss_only);
   if (key == "tracker") return wind_source_color(leeway::WindSource::tracker_engineered);

@@ -90,6 +90,10 @@ RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log
   LoopAutopilot::Params ap_params;
   ap_params.guidance = cfg.guidance;
   ap_params.wind_source = cfg.wind;
+  // The wind_ekf row is the airspeed selector's estimator as PX4 v1.14 ships it (its
+  // defaults and update pattern), the second PX4 row beside px4_ekf2. The library's own
+  // WindEkf defaults are leeway's; tracker_warm warm-starts from those.
+  if (cfg.wind == WindSource::wind_ekf) ap_params.wind_ekf = WindEkf<double>::Params::px4_v114();
   ap_params.cruise_airspeed = sc.airspeed;
   ap_params.altitude = sc.altitude;
   ap_params.heading.roll.roll_limit = sc.plant.aircraft.roll_limit;

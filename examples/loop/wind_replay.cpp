@@ -1,6 +1,7 @@
 #include "wind_replay.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "leeway/core/rotation.hpp"
 #include "leeway/wind/ekf2_wind.hpp"
@@ -62,10 +63,11 @@ WindTrack zero_wind(const FlightLog& f) {
   return {"zero", "zero wind", std::vector<double>(f.size(), 0.0), std::vector<double>(f.size(), 0.0), {}, {}};
 }
 
-WindTrack wind_ekf(const FlightLog& f) {
-  // PX4's cycle: predict, fuse the true airspeed and a synthetic zero sideslip, each sample.
-  WindTrack w{"wind_ekf", "PX4 airspeed selector's WindEstimator (leeway WindEkf)", {}, {}, {}, {}};
+namespace {
+// PX4's cycle: predict, fuse the true airspeed and a synthetic zero sideslip, each sample.
+WindTrack wind_ekf_track(const FlightLog& f, WindTrack w, const WindEkf<double>::Params& params) {
   WindEkf<double> ekf;
+  if (ekf.set_params(params) != Status::ok) throw std::logic_error("invalid WindEkf parameters");
   for (std::size_t i = 0; i < f.size(); ++i) {
     if (ekf.initialized()) (void)ekf.predict(f.dt);
     const Vector3<double> vg(f.gps_vn[i], f.gps_ve[i], f.vd[i]);
@@ -79,6 +81,16 @@ WindTrack wind_ekf(const FlightLog& f) {
     w.e.push_back(e(1));
   }
   return w;
+}
+}  // namespace
+
+WindTrack wind_ekf(const FlightLog& f) {
+  return wind_ekf_track(f, {"wind_ekf", "leeway WindEkf (leeway's defaults)", {}, {}, {}, {}}, WindEkf<double>::Params{});
+}
+
+WindTrack px4_wind_estimator(const FlightLog& f) {
+  return wind_ekf_track(f, {"px4_wind_estimator", "PX4 airspeed selector's WindEstimator (WindEkf, PX4 v1.14 preset)", {}, {}, {}, {}},
+                        WindEkf<double>::Params::px4_v114());
 }
 
 WindTrack px4_ekf2(const FlightLog& f) {
@@ -155,6 +167,7 @@ std::vector<WindTrack> all_estimators(const FlightLog& f) {
     out.push_back(low_pass(f, 10.0));
     out.push_back(low_pass(f, 30.0));
     out.push_back(px4_ekf2(f));
+    out.push_back(px4_wind_estimator(f));
     out.push_back(wind_ekf(f));
   }
   out.push_back(gnss_only(f));

@@ -45,8 +45,11 @@ WindTrack low_pass(const FlightLog& f, double tau_s);
 WindTrack autopilot_wind(const FlightLog& f);
 /// Zero wind.
 WindTrack zero_wind(const FlightLog& f);
-/// leeway's WindEkf, the PX4 airspeed selector's estimator (airspeed + synthetic sideslip at every sample).
+/// leeway's WindEkf with leeway's own defaults (airspeed + synthetic sideslip at every sample).
 WindTrack wind_ekf(const FlightLog& f);
+/// The PX4 airspeed selector's estimator as v1.14 ships it: the WindEkf with
+/// WindEkf::Params::px4_v114() (PX4's defaults, process noise once per second).
+WindTrack px4_wind_estimator(const FlightLog& f);
 /// leeway's EKF2-like wind (Ekf2Wind), the px4_ekf2 source's cycle at every sample.
 WindTrack px4_ekf2(const FlightLog& f);
 /// leeway's GNSS-only estimator (wind and airspeed from turns), with its airspeed.

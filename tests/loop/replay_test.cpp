@@ -69,7 +69,7 @@ TEST_CASE("the score reproduces the reference figures of the four ALFA flights w
 
 TEST_CASE("the WindEkf beats the autopilot and both low-passes at H = 10 s", "[replay]") {
   LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
-  // leeway's WindEkf with PX4's defaults, no per-file tuning. Measured at H = 10 s on the three
+  // leeway's WindEkf with leeway's own defaults, no per-file tuning. Measured at H = 10 s on the three
   // files long enough to judge (15-53-31_1, 16-29-45, 16-39-00_3): 2.00, 1.76, 2.45 m/s against
   // the best reference 2.07, 1.80, 2.83 (the 10 s / 30 s low-passes and the autopilot). The
   // test asserts the figure to 0.02 m/s (the code is deterministic; the margin covers compiler
