@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
   std::vector<RunConfig> configs;
   for (const auto& s : scenarios) {
     for (GuidanceLaw g : cli::to_guidance(guidance)) {
-      for (WindSource w : cli::to_wind(winds)) configs.push_back(RunConfig{s, g, w, first_seed});
+      for (WindSource w : cli::to_wind(winds)) configs.push_back(table_config(s, g, w, first_seed));
     }
   }
   const auto t0 = std::chrono::steady_clock::now();

@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
     std::vector<RunConfig> configs;
     for (const auto& s : scenarios) {
       for (GuidanceLaw g : laws) {
-        for (WindSource w : sources) configs.push_back(RunConfig{s, g, w, first_seed});
+        for (WindSource w : sources) configs.push_back(table_config(s, g, w, first_seed));
       }
     }
     cli::Progress progress("runs");

@@ -72,6 +72,14 @@ std::string wind_source_label(WindSource w) {
   return to_string(w);
 }
 
+RunConfig table_config(const std::string& scenario, GuidanceLaw guidance, WindSource wind, std::uint64_t seed) {
+  RunConfig c{scenario, guidance, wind, seed, {}};
+  if (wind == WindSource::wind_ekf) {
+    c.adjust = [](LoopAutopilot::Params& p) { p.wind_ekf = WindEkf<double>::Params::px4_v114(); };
+  }
+  return c;
+}
+
 RunResult run(const RunConfig& cfg, std::vector<LogRow>* log) { return run(make_scenario(cfg.scenario), cfg, log); }
 
 RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log) {
@@ -90,10 +98,6 @@ RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log
   LoopAutopilot::Params ap_params;
   ap_params.guidance = cfg.guidance;
   ap_params.wind_source = cfg.wind;
-  // The wind_ekf row is the airspeed selector's estimator as PX4 v1.14 ships it (its
-  // defaults and update pattern), the second PX4 row beside px4_ekf2. The library's own
-  // WindEkf defaults are leeway's; tracker_warm warm-starts from those.
-  if (cfg.wind == WindSource::wind_ekf) ap_params.wind_ekf = WindEkf<double>::Params::px4_v114();
   ap_params.cruise_airspeed = sc.airspeed;
   ap_params.altitude = sc.altitude;
   ap_params.heading.roll.roll_limit = sc.plant.aircraft.roll_limit;

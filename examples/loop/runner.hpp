@@ -60,6 +60,12 @@ struct LogRow {
   LoopAutopilot::Diagnostics diag;      ///< what the estimators said in this step
 };
 
+/// A run as the closed-loop tables fly it (bench_closed_loop, fixed_wing_loop): `wind_ekf` is
+/// the airspeed selector's estimator as PX4 v1.14 ships it (WindEkf::Params::px4_v114(): its
+/// defaults and once-a-second process noise), a second PX4 row beside px4_ekf2; every other
+/// source, and tracker_warm's warm start, with the library's own defaults.
+RunConfig table_config(const std::string& scenario, GuidanceLaw guidance, WindSource wind, std::uint64_t seed);
+
 /// Runs one flight of the named scenario; `log` (optional) receives a row per autopilot step.
 RunResult run(const RunConfig& cfg, std::vector<LogRow>* log = nullptr);
 /// Runs one flight of a scenario built (or modified) by the caller; cfg.scenario is ignored.
