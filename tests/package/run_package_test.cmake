@@ -85,11 +85,12 @@ foreach(mode installed subdirectory fetchcontent)
     run("${bin}/umbrellas")
     message(STATUS "${mode}: ${last_output}")
     # examples/minimal_loop.cpp flies the gentle scenario in the recommended configuration
-    # (NPFG + tracker_warm). docs/results.md: 1.32 +- 0.04 m over seeds 1-100, so one seed's
-    # deviation scatters by about 0.04 / 1.96 x sqrt(100) = 0.20 m; the mean of seeds 1-3 must
-    # lie within 3 of its standard errors (0.20 / sqrt(3)) of 1.32 m: [0.97, 1.67] m. The next
-    # configurations of the gentle column (NPFG + wind_ekf 1.84 m, vector field + triangle
-    # 3.07 m) lie outside.
+    # (NPFG + tracker_warm). docs/results.md: 1.08 +- 0.04 m over seeds 1-100, so one seed's
+    # deviation scatters by about 0.042 / 1.96 x sqrt(100) = 0.21 m; the mean of seeds 1-3 must
+    # lie within 3 of its standard errors (0.21 / sqrt(3)) of 1.08 m: [0.71, 1.45] m. Every other
+    # wind source of NPFG's gentle column (1.14-1.25 m) lies inside too, so this checks the
+    # installed loop flies as measured, not which source it flies; the vector field with the
+    # triangle (3.07 m) and NPFG in a broken loop lie outside.
     set(sum 0)
     foreach(seed 1 2 3)
       run("${bin}/minimal_loop" ${seed})
@@ -103,10 +104,10 @@ foreach(mode installed subdirectory fetchcontent)
       math(EXPR sum "${sum} + ${whole} * 1000000 + ${frac}")  # micrometres (6 decimals)
     endforeach()
     math(EXPR mean_um "${sum} / 3")
-    if(mean_um LESS 970000 OR mean_um GREATER 1670000)
-      message(FATAL_ERROR "minimal_loop: mean deviation of seeds 1-3 ${mean_um} um, outside [0.97, 1.67] m")
+    if(mean_um LESS 710000 OR mean_um GREATER 1450000)
+      message(FATAL_ERROR "minimal_loop: mean deviation of seeds 1-3 ${mean_um} um, outside [0.71, 1.45] m")
     endif()
-    message(STATUS "${mode}: minimal_loop, mean of seeds 1-3: ${mean_um} um, within [0.97, 1.67] m")
+    message(STATUS "${mode}: minimal_loop, mean of seeds 1-3: ${mean_um} um, within [0.71, 1.45] m")
   endif()
 endforeach()
 
