@@ -69,7 +69,7 @@ void cycle(benchmark::State& state) {
   Filter f;
   init_filter<Filter, S>(f);
   leeway::RandomWalk<S, 3> rw;
-  rw.density = Vector<S, 3>(S(0.01f), S(0.01f), S(1e-8f));  // PX4 v1.14 defaults
+  rw.density = Vector<S, 3>(S(0.01f), S(0.01f), S(1e-8f));  // the WindEkf's own defaults (PX4 v1.14 ships 1e-4 for the wind)
   Airspeed<S> m;
   const leeway::Gate<S> gate = leeway::Gate<S>::sigma(S(3));
   int i = 0;
