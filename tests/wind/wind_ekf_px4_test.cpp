@@ -126,7 +126,7 @@ TEST_CASE("WindEkf px4_v114(): every PX4 v1.14 WindEstimator sequence reproduced
       double dp = 0;  // largest variance difference, relative to max(1e-4 |ref|, 1e-9)
       const char* pn[3] = {"P00", "P11", "P22"};
       for (int i = 0; i < 3; ++i) {
-        const double ref = t.at(r, pn[i]);
+        const double ref = static_cast<double>(t.at(r, pn[i]));
         const double d = std::abs(static_cast<double>(f.covariance()(i, i)) - ref);
         dp = std::max(dp, d / std::max(1e-4 * std::abs(ref), 1e-9));
       }
