@@ -636,7 +636,7 @@ class Autopilot {
 
   // The published wind's variance (north, east) of the source in use (AutopilotOutput::wind_variance).
   Vector2<Scalar> wind_variance(const Readings& in, Scalar dt) noexcept {
-    const Vector2<Scalar> prior = Vector2<Scalar>::Constant(params_.no_estimate_variance);
+    Vector2<Scalar> prior = Vector2<Scalar>::Constant(params_.no_estimate_variance);
     switch (params_.wind_source) {
       case WindSource::none:
       case WindSource::tracker_paper:

@@ -475,8 +475,7 @@ class WindEkf {
   /// The filter, with PX4's diagonal-only clip of the variances.
   struct Core : Ekf<Scalar, size> {
     void clip(const State& caps) noexcept {
-      Scalar* d = this->p_.data();
-      for (int i = 0; i < size; ++i) d[i * (size + 1)] = std::min(d[i * (size + 1)], caps(i));
+      for (int i = 0; i < size; ++i) this->p_(i, i) = std::min(this->p_(i, i), caps(i));
     }
   };
   /// The random walk of process_ over `span` instead of dt (predict_interval).
