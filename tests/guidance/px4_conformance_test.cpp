@@ -16,51 +16,16 @@
 
 #include "leeway/guidance/l1_guidance.hpp"
 #include "leeway/guidance/npfg.hpp"
+#include "support/float_table.hpp"
 #include "support/test_data.hpp"
 
 using namespace leeway;
 
 namespace {
 
-// A numeric CSV: one header line, comma-separated, "nan" for not applicable. Values are kept
-// as written (%.9g), parsed to the float PX4 used or produced and to double from that float.
-struct Table {
-  std::map<std::string, int> column;
-  std::vector<std::vector<float>> rows;
-  float at(std::size_t row, const char* name) const {
-    const auto it = column.find(name);
-    if (it == column.end()) FAIL("no column " << name);
-    return rows[row][static_cast<std::size_t>(it->second)];
-  }
-};
+using Table = test::FloatTable;
 
-Table read_table(const std::string& path) {
-  Table t;
-  std::ifstream f(path);
-  REQUIRE(f.good());
-  std::string line;
-  REQUIRE(std::getline(f, line));
-  {
-    std::stringstream ss(line);
-    std::string name;
-    int i = 0;
-    while (std::getline(ss, name, ',')) t.column[name] = i++;
-  }
-  while (std::getline(f, line)) {
-    std::vector<float> r;
-    r.reserve(t.column.size());
-    const char* s = line.c_str();
-    while (*s != '\0') {
-      char* end = nullptr;
-      r.push_back(std::strtof(s, &end));
-      REQUIRE(end != s);
-      s = *end == ',' ? end + 1 : end;
-    }
-    REQUIRE(r.size() == t.column.size());
-    t.rows.push_back(r);
-  }
-  return t;
-}
+Table read_table(const std::string& path) { return test::read_float_table(path); }
 
 double angle_diff(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * 3.14159265358979323846)); }
 // Relative difference with 1 (m/s^2, m/s, s) as the smallest scale: near zero it is absolute.

@@ -18,44 +18,16 @@
 #include <catch2/catch.hpp>
 
 #include "leeway/wind/wind_ekf.hpp"
+#include "support/float_table.hpp"
 #include "support/test_data.hpp"
 
 using namespace leeway;
 
 namespace {
 
-struct Table {
-  std::map<std::string, int> col;
-  std::vector<std::vector<float>> rows;
-  float at(std::size_t r, const char* name) const { return rows[r][static_cast<std::size_t>(col.at(name))]; }
-};
+using Table = test::FloatTable;
 
-Table read_table(const std::string& path) {
-  Table t;
-  std::ifstream in(path);
-  REQUIRE(in.good());
-  std::string line;
-  REQUIRE(std::getline(in, line));
-  {
-    std::stringstream ss(line);
-    std::string name;
-    int i = 0;
-    while (std::getline(ss, name, ',')) t.col[name] = i++;
-  }
-  while (std::getline(in, line)) {
-    std::vector<float> v;
-    const char* p = line.c_str();
-    while (*p != '\0') {
-      char* end = nullptr;
-      v.push_back(std::strtof(p, &end));  // "nan" parses as NaN
-      p = *end == ',' ? end + 1 : end;
-      if (end == p && *p != '\0') break;
-    }
-    REQUIRE(v.size() == t.col.size());
-    t.rows.push_back(v);
-  }
-  return t;
-}
+Table read_table(const std::string& path) { return test::read_float_table(path); }
 
 /// PX4's status code of a leeway fusion status (0 fused, 1 gated, 2 re-initialized).
 int px4_code(Status st) {
