@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> fault_names;
   for (const auto& f : fault_specs()) fault_names.push_back(f.name);
   std::vector<std::string> guidance{"npfg", "vector_field"}, faults = fault_names;
-  std::vector<std::string> winds{"none", "triangle", "wind_ekf", "gnss_only", "tracker_paper", "tracker_engineered", "oracle"};
+  std::vector<std::string> winds{"none", "triangle", "wind_ekf", "px4_ekf2", "gnss_only", "tracker_paper", "tracker_engineered", "oracle"};
   std::string scenario = "gentle", out;
   int seeds = 20;
   std::uint64_t first_seed = 1;
