@@ -158,17 +158,21 @@ TEMPLATE_TEST_CASE("diagnostics: a Pitot reading 8 m/s low is gated and re-initi
   CHECK(f.ap.diagnostics().airspeed == Status::rejected_gated);
   CHECK(f.ap.diagnostics().wind == Status::rejected_gated);
   CHECK(f.ap.diagnostics().sensor_problem(S(1)));
-  // WindEkf::Params::reinit_after = 5 s of rejection: one re-initialization from the triangle
-  // (the reading is above airspeed_min). The re-initialized wind explains the low reading as
-  // an 8 m/s headwind, so the readings pass again: the known weakness of an air-data-only
-  // check (docs/results.md, pitot-blocked), which the table of docs/faults.md measures.
+  // WindEkf::Params::fault_after = 5 s of rejection: the Pitot is declared faulty, and the
+  // rejected readings never re-initialize the filter (they would explain the low reading as an
+  // 8 m/s headwind and pass again).
   f.fly(60, low);
-  CHECK(f.ap.diagnostics().wind_reinits == 1);
+  CHECK(f.ap.diagnostics().wind_reinits == 0);
+  CHECK(f.ap.diagnostics().airspeed_fault);
+  CHECK(f.ap.diagnostics().wind == Status::sensor_fault);
+  // Good readings again: cleared after recover_after (5 s) of readings that pass the gate
+  // (steps of 0.1 s).
+  f.fly(40);
+  CHECK(f.ap.diagnostics().airspeed_fault);
+  f.fly(20);
   CHECK_FALSE(f.ap.diagnostics().airspeed_fault);
-  f.fly(20, low);
   CHECK(f.ap.diagnostics().wind == Status::ok);
-  // A reading below airspeed_min (5 m/s) is not re-initialized on: after 5 s of rejection the
-  // Pitot is declared faulty, and stays so.
+  // A blocked Pitot (below airspeed_min): faulty again after 5 s of rejection, and stays so.
   auto blocked = [](AutopilotReadings<S>& in) { in.airspeed = S(3) + S(0.1) * in.airspeed / S(16); };
   f.fly(40, blocked);
   CHECK(f.ap.diagnostics().airspeed == Status::rejected_gated);
@@ -176,6 +180,6 @@ TEMPLATE_TEST_CASE("diagnostics: a Pitot reading 8 m/s low is gated and re-initi
   f.fly(30, blocked);
   CHECK(f.ap.diagnostics().airspeed_fault);
   CHECK(f.ap.diagnostics().wind == Status::sensor_fault);
-  CHECK(f.ap.diagnostics().wind_reinits == 1);
+  CHECK(f.ap.diagnostics().wind_reinits == 0);
   CHECK(f.ap.diagnostics().sensor_problem(S(1)));
 }

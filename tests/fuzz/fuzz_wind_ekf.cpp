@@ -45,7 +45,7 @@ void decode_wind_ekf_common(Input& in, P& p) {
   if (in.boolean()) p.airspeed_min = in.scalar<S>(S(10));
   if (in.boolean()) p.airspeed_max = in.scalar<S>(S(200));
   if (in.boolean()) p.dt_max = in.scalar<S>(S(2));
-  if (in.boolean()) p.reinit_after = in.scalar<S>(S(10));
+  if (in.boolean()) p.fault_after = in.scalar<S>(S(10));
   if (in.boolean()) p.frozen_after = in.scalar<S>(S(4));
   if (in.boolean()) p.recover_after = in.scalar<S>(S(10));
 }

@@ -293,8 +293,7 @@ TEMPLATE_TEST_CASE("ArduPilot#29113 without an airspeed sensor: the GNSS-only es
   // the filter settles on wind ~4 m/s and airspeed ~1 m/s with a small covariance, and its
   // 5-sigma gate then rejects every good fix of normal flight (for about 95 s, after which it
   // reports not_observable; it does not re-initialize). Tagged [!mayfail] until the estimator
-  // gets a re-initialization after persistent rejection (as WindEkf::Params::reinit_after);
-  // the checks state the behaviour wanted.
+  // gets a way out of persistent rejection; the checks state the behaviour wanted.
   const Vector2<S> wind(S(0), S(3));
   Pcg32 gen(29113u);
   GnssWindEstimator<S> g;

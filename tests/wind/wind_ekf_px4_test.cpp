@@ -126,3 +126,41 @@ TEST_CASE("WindEkf px4_v114(): every PX4 v1.14 WindEstimator sequence reproduced
                 << " airspeed, " << gate_beta << " sideslip");
   }
 }
+
+TEST_CASE("WindEkf defaults on PX4's Pitot 40% low for 20 s (seq_6): the low readings are rejected, never re-initialized from",
+          "[wind][wind_ekf][px4]") {
+  LEEWAY_REQUIRE_DATA_SET(dir, "px4");
+  const Table t = read_table(dir + "/wind_estimator/seq_6.csv");
+  REQUIRE(t.rows.size() == 2000);
+  // The sequence's true wind: 6 m/s toward 250 deg (the data set's README).
+  const double wn = 6.0 * std::cos(deg_to_rad(250.0)), we = 6.0 * std::sin(deg_to_rad(250.0));
+  WindEkf<float> f;  // leeway's defaults
+  double se_leeway = 0, se_px4 = 0, max_leeway = 0;
+  int fused_bad = 0;
+  bool faulty_at_end_of_bad = false;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    bool predicted = false;
+    Status tas = Status::ok, beta = Status::ok;
+    row(f, input(t, r), predicted, tas, beta);
+    const bool bad = r >= 900 && r <= 1099;  // the reading is 0.6 x in rows 900-1099
+    if (bad && tas == Status::ok) ++fused_bad;
+    if (r == 1099) faulty_at_end_of_bad = f.airspeed_fault();
+    const double el = std::hypot(static_cast<double>(f.wind()(0)) - wn, static_cast<double>(f.wind()(1)) - we);
+    const double ep =
+        std::hypot(static_cast<double>(t.at(r, "wind_n")) - wn, static_cast<double>(t.at(r, "wind_e")) - we);
+    se_leeway += el * el;
+    se_px4 += ep * ep;
+    max_leeway = std::max(max_leeway, el);
+  }
+  const double n = static_cast<double>(t.rows.size());
+  const double rms_leeway = std::sqrt(se_leeway / n), rms_px4 = std::sqrt(se_px4 / n);
+  WARN("seq_6, leeway defaults: wind error RMS " << rms_leeway << " m/s (max " << max_leeway << "), PX4 "
+                                                  << rms_px4 << " m/s; faulty readings fused " << fused_bad
+                                                  << ", re-initializations " << f.reinit_count());
+  // Every low reading rejected (the Pitot declared faulty after fault_after), none fused, no
+  // re-initialization, the fault cleared once the readings are good again.
+  CHECK(f.reinit_count() == 0);
+  CHECK(fused_bad == 0);
+  CHECK(faulty_at_end_of_bad);
+  CHECK_FALSE(f.airspeed_fault());
+}

@@ -234,7 +234,7 @@ struct AutopilotDiagnostics {
   Scalar gnss_silence{0};      ///< since the last fresh valid GNSS fix [s] (0 before the first)
   int gnss_gated{0};           ///< consecutive fixes rejected by the position filter's gate
   int position_resets{0};      ///< re-centrings of the position filter on a persistent jump
-  int wind_reinits{0};         ///< WindEkf re-initializations from the triangle
+  int wind_reinits{0};         ///< WindEkf re-initializations (its scale reset to 1 outside its range)
 
   /// True when an estimator reports a sensor problem now: the Pitot declared faulty, the wind
   /// source's or the position filter's last measurement gated or faulty, or no fresh GNSS

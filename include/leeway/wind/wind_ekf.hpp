@@ -151,14 +151,18 @@ class WindEkf {
     /// Heading (and sideslip) variance at init [rad^2], 2x this across the heading (chosen; PX4
     /// v1.14's INITIAL_BETA_ERROR_DEG 15 deg is half of (15 deg)^2 here).
     Scalar initial_heading_variance{Scalar(0.01f)};
-    Scalar airspeed_min{Scalar(5)};             ///< below this no initialization or re-initialization [m/s]
+    Scalar airspeed_min{Scalar(5)};             ///< below this no initialization [m/s]
     Scalar airspeed_max{Scalar(100)};           ///< above this a reading is out of range [m/s]
     Scalar dt_max{Scalar(1)};                   ///< longest prediction step [s]
     /// 0: process noise at every predict(dt). > 0: predict() accumulates dt and adds the noise
     /// of the accumulated time once it reaches this interval [s]; the first predict() after the
     /// first initialization only starts the clock (PX4 v1.14 WindEstimator::update(): 1 s).
     Scalar predict_interval{Scalar(0)};
-    Scalar reinit_after{Scalar(5)};             ///< continuous airspeed rejection before re-init [s] (+inf: never)
+    /// Continuous airspeed rejection before the Pitot is declared faulty [s] (+inf: never, as
+    /// PX4's estimator). The rejected readings never re-initialize the filter: while faulty the
+    /// wind is carried by the sideslip and the random walk, until recover_after of readings that
+    /// pass the gate. 5 s: longer than a gust (chosen).
+    Scalar fault_after{Scalar(5)};
     Scalar frozen_after{Scalar(2)};             ///< bit-identical airspeed readings this long: fault [s] (+inf: never)
     Scalar recover_after{Scalar(5)};            ///< consistent readings this long clear a fault [s]
     // The vertical wind state (VerticalWind only; PX4 has no such state, so no PX4 default).
@@ -172,7 +176,7 @@ class WindEkf {
     /// ASPD_SCALE_NSD 1e-4, ASPD_TAS_NOISE 1.4, ASPD_BETA_NOISE 0.3, ASPD_TAS_GATE 3,
     /// ASPD_BETA_GATE 1; caps 25 / 0.1 on the diagonal after each fusion, noise once per second,
     /// initial scale variance 0, INITIAL_BETA_ERROR_DEG 15 deg, lpos evh 0.5 m/s): no scale
-    /// range, no frozen-reading monitor, no re-initialization from rejected readings.
+    /// range, no frozen-reading or rejection fault monitor.
     static Params px4_v114() noexcept {
       constexpr Scalar inf = std::numeric_limits<Scalar>::infinity();
       Params p;
@@ -191,7 +195,7 @@ class WindEkf {
       p.initial_velocity_variance = Scalar(0.25f);
       p.initial_heading_variance = Scalar(0.0342694542f);  // (15 deg)^2 / 2
       p.predict_interval = Scalar(1);
-      p.reinit_after = inf;
+      p.fault_after = inf;
       p.frozen_after = inf;
       return p;
     }
@@ -201,11 +205,11 @@ class WindEkf {
                        airspeed_variance > Scalar(0) && sideslip_variance > Scalar(0) && airspeed_gate > Scalar(0) &&
                        sideslip_gate > Scalar(0) && wind_variance_max > Scalar(0) && scale_variance_max > Scalar(0) &&
                        initial_scale_variance >= Scalar(0) && initial_velocity_variance >= Scalar(0) &&
-                       initial_heading_variance >= Scalar(0) && dt_max > Scalar(0) && reinit_after > Scalar(0) &&
+                       initial_heading_variance >= Scalar(0) && dt_max > Scalar(0) && fault_after > Scalar(0) &&
                        frozen_after > Scalar(0) && recover_after > Scalar(0) && predict_interval >= Scalar(0) &&
                        vertical_noise_density >= Scalar(0) && vertical_variance_max > Scalar(0) &&
                        initial_vertical_variance > Scalar(0) && aoa_variance > Scalar(0) && aoa_gate > Scalar(0);
-      // The scale range may be unbounded (-inf, +inf), reinit_after and frozen_after infinite.
+      // The scale range may be unbounded (-inf, +inf), fault_after and frozen_after infinite.
       const bool order = scale_min < Scalar(1) && Scalar(1) < scale_max &&
                          Scalar(0) <= airspeed_min && airspeed_min < airspeed_max;
       return pos && order &&
@@ -260,7 +264,7 @@ class WindEkf {
       return Status::rejected_out_of_range;
     }
     if (!ekf_.initialized()) since_noise_ = -params_.predict_interval;  // the first initialization
-    return init_from_triangle(ground_velocity, yaw_from_quat(q), true_airspeed, Scalar(1));
+    return init_from_triangle(ground_velocity, yaw_from_quat(q), true_airspeed);
   }
 
   /// Propagates over dt [s] (with predict_interval > 0 the noise is added once the accumulated
@@ -287,10 +291,8 @@ class WindEkf {
   /// Rejected, state unchanged: rejected_non_finite; rejected_out_of_range (negative or above
   /// airspeed_max); degenerate_geometry (zero quaternion); rejected_gated (3-sigma gate);
   /// sensor_fault while the airspeed sensor is declared faulty (readings bit-identical for
-  /// frozen_after, or gated for reinit_after again after a re-initialization, or gated for
-  /// reinit_after with a reading below airspeed_min). After reinit_after of continuous
-  /// rejection with a plausible reading the filter re-initializes from the triangle, once
-  /// per fault stretch (returns ok, reinit_count() counts them).
+  /// frozen_after, or gated for fault_after), until recover_after of readings that pass the
+  /// gate. Rejected readings never re-initialize the filter.
   [[nodiscard]] Status fuse_airspeed(const Vector3<Scalar>& ground_velocity, const Quaternion<Scalar>& attitude,
                                      Scalar true_airspeed) noexcept {
     if (!detail::all_finite_fast(ground_velocity, attitude.coeffs(), true_airspeed)) return Status::rejected_non_finite;
@@ -323,28 +325,14 @@ class WindEkf {
       if (ekf_.test_gate(airspeed_, true_airspeed, gate) != Status::ok) consistent_since_ = time_;
       if (time_ - consistent_since_ < params_.recover_after) return Status::sensor_fault;
       airspeed_fault_ = false;
-      reinit_in_stretch_ = false;
       last_accept_ = time_;
     }
     const Status st = ekf_.update(airspeed_, true_airspeed, gate);
     if (st == Status::ok) {
       last_accept_ = time_;
-      reinit_in_stretch_ = false;
       return clamp_scale();
     }
-    if (st != Status::rejected_gated) return st;
-    if (time_ - last_accept_ < params_.reinit_after) return st;
-    if (!reinit_in_stretch_ && true_airspeed >= params_.airspeed_min) {
-      Quaternion<Scalar> q;
-      if (normalized(attitude, q) != Status::ok) return Status::degenerate_geometry;
-      const Status ri = init_from_triangle(ground_velocity, yaw_from_quat(q), true_airspeed, ekf_.state()(2));
-      if (ri == Status::ok) {
-        reinit_in_stretch_ = true;
-        ++reinit_count_;
-        last_accept_ = time_;
-      }
-      return ri;
-    }
+    if (st != Status::rejected_gated || time_ - last_accept_ < params_.fault_after) return st;
     airspeed_fault_ = true;
     consistent_since_ = time_;
     return Status::sensor_fault;
@@ -401,15 +389,15 @@ class WindEkf {
   const Innovation<Scalar>& last_innovation() const noexcept { return ekf_.last_innovation(); }
   /// True while the airspeed sensor is declared faulty.
   bool airspeed_fault() const noexcept { return airspeed_fault_; }
-  /// Number of re-initializations from the triangle.
+  /// Number of re-initializations of the scale (to 1, when it left [scale_min, scale_max]).
   int reinit_count() const noexcept { return reinit_count_; }
   /// Time integrated by predict() [s].
   Scalar time() const noexcept { return time_; }
 
  private:
-  Status init_from_triangle(const Vector3<Scalar>& vg, Scalar yaw, Scalar tas, Scalar k) noexcept {
+  /// The state and covariance of the wind triangle with k = 1 (init()).
+  Status init_from_triangle(const Vector3<Scalar>& vg, Scalar yaw, Scalar true_tas) noexcept {
     Vector2<Scalar> w;
-    const Scalar true_tas = tas / k;
     const Status st = wind_from_airspeed(Vector2<Scalar>(vg.template head<2>()), yaw, true_tas, w);
     if (st != Status::ok) return st;
     // w = v - V d(psi), d = (cos, sin): dw/dv = I, dw/dpsi = V (sin, -cos), dw/dV = -d, so
@@ -424,7 +412,7 @@ class WindEkf {
     p(0, 1) = p(1, 0) = (along - across) * c * sn;
     p(2, 2) = params_.initial_scale_variance;
     State x = State::Zero();
-    x.template head<3>() = Vector3<Scalar>(w(0), w(1), k);
+    x.template head<3>() = Vector3<Scalar>(w(0), w(1), Scalar(1));
     // The vertical wind starts at its climatological mean, 0: the first angle-of-attack
     // readings correct it (an innovation of a few m/s passes the gate at this variance).
     if constexpr (VerticalWind) p(3, 3) = params_.initial_vertical_variance;
@@ -469,6 +457,7 @@ class WindEkf {
     }
     State x = ekf_.state();
     x(2) = Scalar(1);
+    ++reinit_count_;
     return ekf_.init(x, p);
   }
 
@@ -504,7 +493,6 @@ class WindEkf {
   Scalar last_tas_change_{0};
   Scalar consistent_since_{0};
   bool airspeed_fault_{false};
-  bool reinit_in_stretch_{false};
   int reinit_count_{0};
 };
 
