@@ -82,10 +82,10 @@ TEST_CASE("faults in closed loop (NPFG; WindEkf, engineered tracker, oracle)", "
       double ekf, tracker, oracle;
     };
     const std::map<std::string, Worst> worst{
-        {"pitot-frozen", {6.9, 5.3, 3.5}},     {"pitot-drift", {44.2, 6.5, 3.9}},
-        {"gnss-outage-10", {12.9, 13.2, 4.3}}, {"gnss-outage-30", {61.3, 48.9, 12.0}},
-        {"gnss-jump-50", {58.4, 54.1, 53.9}},  {"heading-step-10", {11.1, 5.7, 10.1}},
-        {"gust-15", {48.9, 32.7, 23.9}},
+        {"pitot-frozen", {4.5, 4.3, 3.4}},     {"pitot-drift", {5.2, 6.1, 3.4}},
+        {"gnss-outage-10", {18.5, 11.5, 4.3}}, {"gnss-outage-30", {58.2, 55.0, 10.3}},
+        {"gnss-jump-50", {61.1, 53.4, 53.9}},  {"heading-step-10", {4.5, 4.4, 3.8}},
+        {"gust-15", {33.0, 29.1, 23.9}},
     };
     for (const auto& c : cells()) {
       const Worst& w = worst.at(c.fault);
@@ -101,7 +101,7 @@ TEST_CASE("faults in closed loop (NPFG; WindEkf, engineered tracker, oracle)", "
     }
     // The faults are not trivial: a 50 m jump across the lines moves the aircraft more than
     // 25 m off the route (the position filter accepts a jump that lasts 5 s), and a 15 m/s gust
-    // more than 10 m, with every source (measured medians 36-37 m and 17-36 m).
+    // more than 10 m, with every source (measured medians 37-38 m and 16-28 m).
     for (const auto& c : cells()) {
       if (c.fault != "gnss-jump-50" && c.fault != "gust-15") continue;
       INFO(c.fault << " " << to_string(c.wind));
@@ -131,25 +131,25 @@ TEST_CASE("faults in closed loop (NPFG; WindEkf, engineered tracker, oracle)", "
   }
 
   SECTION("the WindEkf flags a Pitot drifting to zero") {
-    // The WindEkf's 3-sigma airspeed gate rejects the decaying reading (measured: 20 of 20
-    // runs, latency median 4.5 s, worst 8.7 s). A frozen Pitot in steady cruise reads what the
-    // aircraft flies and is not flagged by anyone (0 of 20), nor needs to be (no deviation).
+    // The WindEkf's 3-sigma airspeed gate rejects the decaying reading and, after fault_after,
+    // declares the Pitot faulty (measured: 20 of 20 runs, latency median 4.8 s, worst 7.7 s). A
+    // frozen Pitot in steady cruise reads what the aircraft flies and is not flagged by anyone
+    // (0 of 20), nor needs to be (no deviation).
     for (const auto& c : cells()) {
       if (c.wind != WindSource::wind_ekf || c.fault != "pitot-drift") continue;
       const int n = static_cast<int>(c.runs.size());
       CHECK(c.flagged >= min_passes(n, 0.9));
       for (const auto& r : c.runs) {
-        if (r.flagged) CHECK(r.flag_latency <= 11.0);  // 1.25x the worst
+        if (r.flagged) CHECK(r.flag_latency <= 10.0);  // 1.25x the worst, rounded up
       }
     }
   }
 
   SECTION("recovery after clearance") {
     // Recovered: the 5 s moving RMS of the true cross-track on a survey line back within 1.2x
-    // its pre-fault value. Measured 20 of 20 in every cell but the WindEkf in the gust (19 of
-    // 20: one seed's wind estimate takes 212 s). Pass rate with the binomial margin (p = 0.9);
-    // the median recovery time of the runs that recover at most 30 s (measured medians: at
-    // most 17.5 s, the jump with the oracle; 24.4 s on the vector field, not run here).
+    // its pre-fault value. Measured 20 of 20 in every cell. Pass rate with the binomial margin
+    // (p = 0.9); the median recovery time of the runs that recover at most 30 s (measured
+    // medians: at most 16.1 s, the jump with the oracle).
     for (const auto& c : cells()) {
       INFO(c.fault << " " << to_string(c.wind) << ": " << c.recovered << " recovered, median " << c.median_recovery);
       const int n = static_cast<int>(c.runs.size());
