@@ -6,6 +6,7 @@
 // writes into --out (docs/tools.md):
 //   results_<scenario>.md / .csv              the table
 //   <scenario>_<guidance>_<wind>_seed<S>.csv  the 10 Hz log of each logged run (--log-seeds)
+//   <scenario>_<guidance>_<wind>_seed<S>.ulg  the same run as a PX4 ULog (--ulog)
 //   <scenario>_<guidance>_seed<S>_route.svg   the route and one flown track (first seed)
 //   <scenario>_<guidance>_seed<S>_xtrack.svg  cross-track error, one panel per wind source
 //   <scenario>_<guidance>_seed<S>_wind.svg    the true wind and each estimate's error
@@ -21,6 +22,7 @@
 #include "results_table.hpp"
 #include "run_log.hpp"
 #include "svg.hpp"
+#include "ulog_writer.hpp"
 
 using namespace leeway;
 using namespace leeway::loop;
@@ -68,6 +70,9 @@ int main(int argc, char** argv) {
                  "the first seed")
       ->type_name("K")
       ->check(CLI::Range(0, 1000000));
+  bool ulog = false;
+  app.add_flag("--ulog", ulog,
+               "also write each logged run as a PX4 ULog, <scenario>_<guidance>_<wind>_seed<S>.ulg (docs/tools.md)");
   cli::add_threads(app, threads);
   auto* out_option = cli::add_out(app, out, "output folder, created if missing");
   if (const int rc = cli::parse(app, argc, argv, kTool); rc >= 0) return rc;
@@ -103,8 +108,13 @@ int main(int argc, char** argv) {
         for (const auto& c : cells) {
           if (c.config.scenario != name || c.config.guidance != g) continue;
           for (std::size_t k = 0; k < c.logs.size(); ++k) {
-            write_run_log(out + "/" + run_name(name, g, c.config.wind, first_seed + k) + ".csv", c.logs[k]);
+            const std::string stem = out + "/" + run_name(name, g, c.config.wind, first_seed + k);
+            write_run_log(stem + ".csv", c.logs[k]);
             ++logs;
+            if (ulog) {
+              write_run_ulog(stem + ".ulg", UlogRun{&sc, g, c.config.wind, first_seed + k}, c.logs[k]);
+              ++logs;
+            }
           }
           if (!c.logs.empty()) runs.push_back(PlotRun{c.config.wind, &c.logs.front()});
         }

@@ -235,7 +235,8 @@ RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log
       const auto& w = plant.wind().total;
       log->push_back(LogRow{r.time, p_true(0), p_true(1), -t2.position(2), out.position(0), out.position(1), xtrue, xown,
                             out.roll, out.airspeed, out.wind(0), out.wind(1), out.wind(2), w(0), w(1), w(2),
-                            out.segment, seg.imaging ? 1 : 0, on_leg ? 1 : 0, ap.diagnostics()});
+                            out.segment, seg.imaging ? 1 : 0, on_leg ? 1 : 0, ap.diagnostics(), in,
+                            out.wind_variance, out.velocity, out.course_command});
     }
     if (out.finished) {
       r.finished = true;

@@ -70,6 +70,12 @@ struct LogRow {
   int segment, imaging;
   int on_leg;                           ///< 1: a sample of the leg metrics (a survey line, past the settle time)
   LoopAutopilot::Diagnostics diag;      ///< what the estimators said in this step
+  /// What the autopilot read in this step, at readings.time_us (t is the end of the step, one
+  /// autopilot period later): its attitude, rates, GNSS fix, airspeed and barometer.
+  LoopAutopilot::Readings readings;
+  Vector2<double> wind_variance;        ///< the published wind's variance (north, east) [m^2/s^2]
+  Vector2<double> velocity;             ///< the autopilot's own ground velocity (north, east) [m/s]
+  double course_cmd;                    ///< the course the guidance law commands [rad]
 };
 
 /// A run as the closed-loop tables fly it (bench_closed_loop, fixed_wing_loop): `wind_ekf` is
