@@ -2,7 +2,8 @@
 # guidance law, wind source and seed; a unit (or a kind) at the end of every CSV column name;
 # the results table in --out as markdown and CSV, its columns in order (the own deviation before
 # the true one, the paired comparison with px4_ekf2, the capture, the route), intervals given
-# with two seeds; each SVG under 200 KB with all ten wind sources; nothing but results on stdout.
+# with two seeds; each SVG under 200 KB with all ten wind sources; nothing but results on stdout;
+# with --ulog, a .ulg beside each CSV log.
 #   -DTOOL=<fixed_wing_loop> -DWORK=<dir>
 file(REMOVE_RECURSE "${WORK}")
 execute_process(COMMAND "${TOOL}" --scenario gentle --guidance npfg --seeds 2 --first-seed 3 --log-seeds 2 --threads 2
@@ -104,5 +105,25 @@ foreach(i RANGE 4 11)
   list(GET columns ${i} c)
   if(v STREQUAL "")
     message(FATAL_ERROR "oracle row: ${c} is empty: ${oracle}")
+  endif()
+endforeach()
+# --ulog: each logged run also as a PX4 ULog beside its CSV (the ULog magic and version 1 first).
+execute_process(COMMAND "${TOOL}" --scenario gentle --guidance npfg --wind px4_ekf2,triangle --seeds 2 --first-seed 3
+    --log-seeds 2 --threads 2 --ulog --out "${WORK}/ulog"
+  RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err TIMEOUT 250)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fixed_wing_loop --ulog failed (${rc}): ${err}")
+endif()
+file(GLOB written RELATIVE "${WORK}/ulog" "${WORK}/ulog/*.ulg")
+list(SORT written)
+set(expected gentle_npfg_px4_ekf2_seed3.ulg gentle_npfg_px4_ekf2_seed4.ulg gentle_npfg_triangle_seed3.ulg
+  gentle_npfg_triangle_seed4.ulg)
+if(NOT written STREQUAL expected)
+  message(FATAL_ERROR "--ulog wrote:\n  ${written}\nexpected:\n  ${expected}")
+endif()
+foreach(f IN LISTS written)
+  file(READ "${WORK}/ulog/${f}" magic LIMIT 8 HEX)
+  if(NOT magic STREQUAL "554c6f6701123501")
+    message(FATAL_ERROR "${f}: starts with ${magic}, not the ULog magic and version 1")
   endif()
 endforeach()
