@@ -393,12 +393,9 @@ void Reader::flatten(Subscription& s, const std::string& prefix, const std::stri
       }
       if (offset + type_size(t) > kMaxSample)
         fail("format of topic '" + s.topic + "' larger than a data message can be");
-      if (!starts_with(f.name, "_padding")) {
-        if (prefix.empty() && name == "timestamp" && t == Type::uint64)
-          s.timestamp_field = static_cast<int>(s.fields.size());
-        s.fields.push_back(Field{std::move(name), t, offset});
-        s.size = offset + type_size(t);
-      }
+      if (prefix.empty() && name == "timestamp" && t == Type::uint64)
+        s.timestamp_field = static_cast<int>(s.fields.size());
+      s.fields.push_back(Field{std::move(name), t, offset});
       offset += type_size(t);
     }
   }
@@ -413,6 +410,10 @@ void Reader::add_logged(Visitor& visitor) {
   std::size_t offset = 0;
   flatten(s, "", s.topic, 0, offset);
   s.full_size = offset;
+  // The trailing padding is not data (a data message may leave it out); pyulog drops those
+  // fields and keeps any other padding field.
+  while (!s.fields.empty() && starts_with(s.fields.back().name, "_padding")) s.fields.pop_back();
+  s.size = s.fields.empty() ? 0 : s.fields.back().offset + type_size(s.fields.back().type);
   const bool wanted = visitor.subscribe(s);
   active_[s.msg_id] = added_.size();
   added_.push_back(std::move(s));

@@ -9,7 +9,8 @@
 // topics it wants). Values come out as double (timestamps as uint64, integers exactly through
 // Sample::integer / Sample::unsigned_integer). Fields are flattened in the order and with the
 // names of PX4's Python parser pyulog: arrays as `q[0]`, `q[1]`..., nested types as
-// `parent.child` and `parent[0].child`, `_padding...` fields left out.
+// `parent.child` and `parent[0].child`; the trailing `_padding...` fields left out, any other
+// padding field kept as pyulog keeps it.
 //
 // Errors (UlogError: file, byte offset of the message, what was wrong) and what is tolerated:
 // docs/replay.md, "The ULog reader".
@@ -62,7 +63,7 @@ struct Subscription {
   std::uint16_t msg_id = 0;
   std::uint8_t multi_id = 0;
   std::string topic;
-  std::vector<Field> fields;  ///< every field but the `_padding` ones, the timestamp included
+  std::vector<Field> fields;  ///< every field but the trailing `_padding` ones, the timestamp included
   std::size_t size = 0;       ///< bytes of a sample without trailing padding (the least a data message holds)
   std::size_t full_size = 0;  ///< bytes of a sample with trailing padding (the most)
   int timestamp_field = -1;   ///< index in `fields` of the top-level uint64 `timestamp`, -1 if none
