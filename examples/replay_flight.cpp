@@ -2,7 +2,10 @@
 // ground truth (how well each wind predicts the GNSS ground velocity H seconds ahead), beside
 // the autopilot's own estimate, zero wind and low-passes of the raw triangle.
 //
-//   replay_flight FILE.csv --out DIR [--mapping alfa|px4] [--horizon 1,10] [--max-age 1] [--max-gap 1]
+//   replay_flight FILE.csv|FILE.ulg --out DIR [--mapping alfa|px4|ulog] [--horizon 1,10] [--max-age 1] [--max-gap 1]
+//
+// A file ending in .ulg is read with the ulog mapping unless --mapping says otherwise; the px4
+// and ulog mappings print the topic and instance each signal was read from, one line each.
 //
 // A missing or non-finite cell is a missing sample: it takes the latest valid sample at most
 // --max-age seconds old, else the estimators skip what needs it; a gap above --max-gap seconds
@@ -57,11 +60,11 @@ int main(int argc, char** argv) {
   std::string file, out_dir, mapping = "alfa";
   std::vector<double> horizons{1.0, 10.0};
   ReadOptions reading;
-  app.add_option("file", file, "flight log (ALFA CSV, or one ulog2csv topic CSV for --mapping px4)")
+  app.add_option("file", file, "flight log (ALFA CSV, one ulog2csv topic CSV for --mapping px4, or a PX4 .ulg)")
       ->required()
       ->check(CLI::ExistingFile);
   cli::add_out(app, out_dir, "output folder, created if missing")->required();
-  cli::add_name(app, "--mapping", mapping, {"alfa", "px4"}, "column mapping of the log");
+  cli::add_name(app, "--mapping", mapping, {"alfa", "px4", "ulog"}, "mapping of the log (default: ulog for a .ulg, else alfa)");
   app.add_option("--horizon", horizons,
                  "prediction horizons H [s], a comma list of numbers > 0, each from the log's step to the flight's "
                  "length (default: 1,10)")
@@ -79,9 +82,13 @@ int main(int argc, char** argv) {
       ->type_name("S")
       ->check(cli::positive_number());
   if (const int rc = cli::parse(app, argc, argv, kTool); rc >= 0) return rc;
+  const std::string ulg = ".ulg";
+  if (app.count("--mapping") == 0 && file.size() >= ulg.size() && file.compare(file.size() - ulg.size(), ulg.size(), ulg) == 0)
+    mapping = "ulog";
 
   try {
     const FlightLog f = load_flight(file, mapping, reading);
+    for (const auto& line : f.sources) std::printf("%s\n", line.c_str());
     for (double h : horizons) check_horizon(f, h);  // before any output
     const std::vector<WindTrack> tracks = all_estimators(f);
 

@@ -1,6 +1,7 @@
 // A real flight as the replay tools use it, and the mappings that read one: `alfa` (the ALFA
-// dataset's merged 5 Hz CSVs, ../shared/data/alfa/README.md) and `px4` (the per-topic CSVs
-// that PX4's ulog2csv writes, resampled here onto a 5 Hz grid).
+// dataset's merged 5 Hz CSVs, ../shared/data/alfa/README.md), `px4` (the per-topic CSVs that
+// PX4's ulog2csv writes) and `ulog` (a PX4 .ulg read natively, ulog.hpp): the last two are one
+// topic mapping, resampled here onto a 5 Hz grid.
 //
 // Real logs have holes: a topic that starts late or ends early leaves empty cells, PX4 writes
 // `nan` for an invalid airspeed. A missing or non-finite cell is a missing sample of that
@@ -58,6 +59,7 @@ struct FlightLog {
   bool has_autopilot_wind = false;   ///< the autopilot's wind estimate was logged
   ReadOptions options;               ///< the limits it was read with
   std::vector<MissingSamples> missing;  ///< one entry per signal read, in reading order
+  std::vector<std::string> sources;     ///< px4/ulog: the topic (and instance) each signal was read from, one line each
 
   std::size_t size() const { return t.size(); }
   /// Time step into row i: the nominal step for row 0 and for a step within kEvenStep of it,
@@ -85,18 +87,29 @@ FlightLog load_alfa(const std::string& path, const ReadOptions& options = {});
 
 /// Reads a PX4 log converted by ulog2csv: `path` is any of its topic files
 /// (<log>_vehicle_attitude_0.csv, or vehicle_attitude_0.csv in a folder of one log); the others
-/// are found beside it by topic name: vehicle_attitude (q[0..3]), vehicle_gps_position or
-/// sensor_gps (vel_n_m_s, vel_e_m_s, vel_d_m_s; a sample with vel_ned_valid 0 or fix_type
-/// below 3 is invalid), airspeed_validated (true_airspeed_m_s; NaN or a selected_airspeed_index
-/// below 1 is invalid) or airspeed (true_airspeed_m_s), wind or wind_estimate (windspeed_north,
-/// windspeed_east), optionally vehicle_local_position (z) and vehicle_angular_velocity
-/// (xyz[0..2]). Timestamps in microseconds. Every signal is resampled onto a 5 Hz grid over the
-/// attitude's time span: interpolated between the valid samples around a grid time when both
-/// are within the age limit of it, else the latest valid sample within the limit, else NaN.
-/// Throws CsvError naming the missing file or column, or a topic whose time does not increase.
+/// are found beside it by topic name and instance (<log>_<topic>_<instance>.csv). The px4
+/// mapping, shared with load_ulog, takes for each signal the first topic of a list that has an
+/// instance with two samples or more, and of it the lowest such instance: vehicle_attitude
+/// (q[0..3]); vehicle_gps_position or sensor_gps (vel_n_m_s, vel_e_m_s, vel_d_m_s; a sample
+/// with vel_ned_valid 0 or fix_type below 3 is invalid); optionally airspeed_validated
+/// (true_airspeed_m_s; NaN or a selected_airspeed_index below 1 is invalid) or airspeed
+/// (true_airspeed_m_s), wind, airspeed_wind or wind_estimate (windspeed_north, windspeed_east:
+/// the autopilot's wind), vehicle_local_position (z) and vehicle_angular_velocity (xyz[0..2]).
+/// FlightLog::sources names what was used. Timestamps in microseconds. Every signal is
+/// resampled onto a 5 Hz grid over the attitude's time span: interpolated between the valid
+/// samples around a grid time when both are within the age limit of it, else the latest valid
+/// sample within the limit, else NaN. Throws CsvError naming the missing attitude or GNSS
+/// file, a missing column, or a topic whose time does not increase.
 FlightLog load_px4(const std::string& path, const ReadOptions& options = {});
 
-/// Loads with the named mapping ("alfa" or "px4"); throws CsvError for an unknown mapping.
+/// Reads a PX4 .ulg with the ULog reader (only the mapping's topics kept) and maps it as
+/// load_px4 does. A last message cut off by the end of the file ends the reading (the data
+/// before it kept, a line in `sources` says so). Throws ulog::UlogError for a file that is not
+/// ULog or is corrupt, std::runtime_error naming the file when the attitude or GNSS velocity
+/// is missing, a missing field or a topic whose time does not increase.
+FlightLog load_ulog(const std::string& path, const ReadOptions& options = {});
+
+/// Loads with the named mapping ("alfa", "px4" or "ulog"); throws CsvError for an unknown mapping.
 FlightLog load_flight(const std::string& path, const std::string& mapping, const ReadOptions& options = {});
 
 /// The summary of what was missing, one line per signal with a missing sample ("missing

@@ -20,6 +20,9 @@ constexpr std::size_t kHeaderSize = 16;
 constexpr std::size_t kFlagBitsSize = 40;  // compat[8], incompat[8], appended_offsets[3]
 constexpr std::size_t kMaxSample = 65535 - 2;  // a data message's payload after its msg_id
 constexpr int kMaxNesting = 16;
+// Fields of all subscriptions together: real logs have some thousands; the cap keeps a small
+// corrupt file from making the reader allocate gigabytes of field names.
+constexpr std::size_t kMaxFields = 1 << 18;
 constexpr std::uint8_t kDataAppended = 0x1;  // incompat_flags[0] bit 0
 
 std::uint64_t little_endian(const std::uint8_t* p, std::size_t n) {
@@ -58,7 +61,7 @@ double decode(Type t, const std::uint8_t* p) {
       std::uint32_t bits = static_cast<std::uint32_t>(raw);
       float f = 0;
       std::memcpy(&f, &bits, sizeof f);
-      return f;
+      return static_cast<double>(f);
     }
     case Type::float64: {
       double d = 0;
@@ -393,6 +396,7 @@ void Reader::flatten(Subscription& s, const std::string& prefix, const std::stri
       }
       if (offset + type_size(t) > kMaxSample)
         fail("format of topic '" + s.topic + "' larger than a data message can be");
+      if (++fields_ > kMaxFields) fail("more than 262144 fields in the subscriptions (corrupt formats?)");
       if (prefix.empty() && name == "timestamp" && t == Type::uint64)
         s.timestamp_field = static_cast<int>(s.fields.size());
       s.fields.push_back(Field{std::move(name), t, offset});

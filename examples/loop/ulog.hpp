@@ -212,6 +212,7 @@ class Reader {
   std::uint64_t at_ = 0;                         // its offset
   std::uint64_t pos_ = 0;                        // stream position
   std::uint64_t last_timestamp_ = 0;             // latest data timestamp (dates dropouts, changes)
+  std::size_t fields_ = 0;                       // fields of all subscriptions so far
 };
 
 /// The data of one topic instance: every sample's timestamp and every field as a column.

@@ -1,14 +1,18 @@
 #!/usr/bin/env python3
 """Writes the committed seed corpora of the wind-layer harnesses (fuzz_wind_triangle,
-fuzz_wind_ekf, fuzz_spsa_wind_tracker) into tests/fuzz/corpus/<harness>/seed-<name>.
+fuzz_wind_ekf, fuzz_spsa_wind_tracker) and of the ULog reader (fuzz_ulog) into
+tests/fuzz/corpus/<harness>/seed-<name>.
 
 Deterministic: no randomness, the same bytes on every run. Each seed is a plausible flight
 encoded in the byte format of fuzz_input.hpp's Input (a 16-bit fraction of the field's scale
 behind a selector byte below 160), so that the fuzzer starts past the rejections: a filter
-that initializes and fuses, a tracker whose window fills. Usage: tests/fuzz/make_seeds.py
+that initializes and fuses, a tracker whose window fills. The ULog seeds are tiny valid files
+written here (PX4's "ULog File Format"), each message type at least once. Usage:
+tests/fuzz/make_seeds.py
 """
 import math
 import os
+import struct
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -197,9 +201,79 @@ def tracker_seeds():
     return seeds
 
 
+class ULog:
+    """A tiny ULog file: the 16-byte header, then messages (uint16 size, uint8 type, payload)."""
+
+    SYNC = bytes([0x2F, 0x73, 0x13, 0x20, 0x25, 0x0C, 0xBB, 0x12])
+
+    def __init__(self, start_us=1000):
+        self.b = bytearray(b"ULog\x01\x12\x35") + struct.pack("<BQ", 1, start_us)
+
+    def msg(self, kind, payload):
+        self.b += struct.pack("<HB", len(payload), ord(kind)) + payload
+
+    def flags(self, incompat0=0, offset=0):
+        self.msg("B", bytes(8) + bytes([incompat0]) + bytes(7) + struct.pack("<QQQ", offset, 0, 0))
+
+    def key_value(self, kind, key, value, prefix=b""):
+        k = key.encode()
+        self.msg(kind, prefix + bytes([len(k)]) + k + value)
+
+
+def vehicle_formats(u):
+    """A nested type with an array and padding, and a topic of it."""
+    u.msg("F", b"vec:float[3] xyz;uint8_t[4] _padding0;")
+    u.msg("F", b"vehicle_attitude:uint64_t timestamp;float[4] q;vec rate;int8_t[2] flags;"
+               b"bool ok;uint8_t[5] _padding0;")
+
+
+def ulog_attitude(ts, k):
+    return struct.pack("<Q4f3f4x2bB5x", ts, 1.0, 0.0, 0.0, 0.1 * k, 0.01, -0.02, 0.03, -1, k, 1)
+
+
+def ulog_seeds():
+    seeds = {}
+    u = ULog()
+    u.flags()
+    vehicle_formats(u)
+    u.key_value("I", "char[3] sys_name", b"PX4")
+    u.key_value("I", "uint32_t ver_sw_release", struct.pack("<I", 17629184))
+    u.key_value("M", "char[5] perf", b"top 1", b"\x00")
+    u.key_value("M", "char[5] perf", b"top 2", b"\x01")
+    u.key_value("P", "float ASPD_SCALE", struct.pack("<f", 1.0))
+    u.key_value("P", "int32_t SYS_AUTOSTART", struct.pack("<i", 4001))
+    u.key_value("Q", "float ASPD_SCALE", struct.pack("<f", 1.0), b"\x03")
+    u.msg("A", struct.pack("<BH", 0, 0) + b"vehicle_attitude")
+    u.msg("A", struct.pack("<BH", 1, 1) + b"vehicle_attitude")
+    for k in range(4):
+        u.msg("D", struct.pack("<H", k % 2) + ulog_attitude(2000 + 100 * k, k))
+    u.msg("L", struct.pack("<BQ", ord("6"), 2100) + b"[commander] Takeoff detected")
+    u.msg("C", struct.pack("<BHQ", ord("4"), 1, 2200) + b"tagged")
+    u.key_value("P", "int32_t SYS_AUTOSTART", struct.pack("<i", 4002))
+    u.msg("S", ULog.SYNC)
+    u.msg("O", struct.pack("<H", 30))
+    u.msg("R", struct.pack("<H", 1))
+    u.msg("D", struct.pack("<H", 0) + ulog_attitude(2500, 5))
+    seeds["all-messages"] = u
+
+    # Appended data: the flag bit, an offset, a message cut at it, data after it.
+    a = ULog()
+    a.flags()
+    vehicle_formats(a)
+    a.msg("A", struct.pack("<BH", 0, 0) + b"vehicle_attitude")
+    a.msg("D", struct.pack("<H", 0) + ulog_attitude(2000, 0))
+    partial = struct.pack("<HB", 2 + len(ulog_attitude(0, 0)), ord("D")) + b"\x00\x00\x01\x02"
+    offset = len(a.b) + len(partial)
+    a.b[16:16 + 43] = struct.pack("<HB", 40, ord("B")) + bytes(8) + b"\x01" + bytes(7) + struct.pack("<QQQ", offset, 0, 0)
+    a.b += partial
+    a.msg("D", struct.pack("<H", 0) + ulog_attitude(2300, 3))
+    seeds["appended"] = a
+    return seeds
+
+
 def main():
     for harness, seeds in (("fuzz_wind_triangle", triangle_seeds()), ("fuzz_wind_ekf", ekf_seeds()),
-                           ("fuzz_spsa_wind_tracker", tracker_seeds())):
+                           ("fuzz_spsa_wind_tracker", tracker_seeds()), ("fuzz_ulog", ulog_seeds())):
         d = os.path.join(HERE, "corpus", harness)
         os.makedirs(d, exist_ok=True)
         for name, e in sorted(seeds.items()):

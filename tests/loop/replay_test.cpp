@@ -1,6 +1,7 @@
 // The replay of real flights: the truth-free score reproduces the reference figures measured
 // independently on these files, the px4 mapping reads what ulog2csv writes, and bad
 // input gives a one-line error with exit code 2.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -196,9 +197,14 @@ TEST_CASE("the px4 mapping reads ulog2csv topic files like the alfa mapping", "[
     REQUIRE(std::isfinite(s1.rms));
   }
   CHECK(prediction_score(p, zero_wind(p), 1.0).rms == Approx(3.18).margin(0.0051));
-  // A missing topic is named.
+  // Without the autopilot's wind the flight is read without it; a missing GNSS topic is named.
   std::filesystem::remove(prefix + "_wind_0.csv");
-  CHECK_THROWS_WITH(load_px4(prefix + "_vehicle_attitude_0.csv"), Catch::Contains("wind") && Catch::Contains("missing file"));
+  const FlightLog no_wind = load_px4(prefix + "_vehicle_attitude_0.csv");
+  CHECK_FALSE(no_wind.has_autopilot_wind);
+  CHECK(std::find(no_wind.sources.begin(), no_wind.sources.end(), "autopilot wind: none") != no_wind.sources.end());
+  for (const char* gnss : {"_vehicle_gps_position_0.csv", "_sensor_gps_0.csv"}) std::filesystem::remove(prefix + gnss);
+  CHECK_THROWS_WITH(load_px4(prefix + "_vehicle_attitude_0.csv"),
+                    Catch::Contains("vehicle_gps_position") && Catch::Contains("missing file"));
 }
 
 TEST_CASE("replay_flight: outputs in DIR, exit code 2 on bad input", "[replay]") {
