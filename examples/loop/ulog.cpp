@@ -20,6 +20,9 @@ constexpr std::size_t kHeaderSize = 16;
 constexpr std::size_t kFlagBitsSize = 40;  // compat[8], incompat[8], appended_offsets[3]
 constexpr std::size_t kMaxSample = 65535 - 2;  // a data message's payload after its msg_id
 constexpr int kMaxNesting = 16;
+// Fields of all subscriptions together: real logs have some thousands; the cap keeps a small
+// corrupt file from making the reader allocate gigabytes of field names.
+constexpr std::size_t kMaxFields = 1 << 18;
 constexpr std::uint8_t kDataAppended = 0x1;  // incompat_flags[0] bit 0
 
 std::uint64_t little_endian(const std::uint8_t* p, std::size_t n) {
@@ -58,7 +61,7 @@ double decode(Type t, const std::uint8_t* p) {
       std::uint32_t bits = static_cast<std::uint32_t>(raw);
       float f = 0;
       std::memcpy(&f, &bits, sizeof f);
-      return f;
+      return static_cast<double>(f);
     }
     case Type::float64: {
       double d = 0;
@@ -393,12 +396,10 @@ void Reader::flatten(Subscription& s, const std::string& prefix, const std::stri
       }
       if (offset + type_size(t) > kMaxSample)
         fail("format of topic '" + s.topic + "' larger than a data message can be");
-      if (!starts_with(f.name, "_padding")) {
-        if (prefix.empty() && name == "timestamp" && t == Type::uint64)
-          s.timestamp_field = static_cast<int>(s.fields.size());
-        s.fields.push_back(Field{std::move(name), t, offset});
-        s.size = offset + type_size(t);
-      }
+      if (++fields_ > kMaxFields) fail("more than 262144 fields in the subscriptions (corrupt formats?)");
+      if (prefix.empty() && name == "timestamp" && t == Type::uint64)
+        s.timestamp_field = static_cast<int>(s.fields.size());
+      s.fields.push_back(Field{std::move(name), t, offset});
       offset += type_size(t);
     }
   }
@@ -413,6 +414,10 @@ void Reader::add_logged(Visitor& visitor) {
   std::size_t offset = 0;
   flatten(s, "", s.topic, 0, offset);
   s.full_size = offset;
+  // The trailing padding is not data (a data message may leave it out); pyulog drops those
+  // fields and keeps any other padding field.
+  while (!s.fields.empty() && starts_with(s.fields.back().name, "_padding")) s.fields.pop_back();
+  s.size = s.fields.empty() ? 0 : s.fields.back().offset + type_size(s.fields.back().type);
   const bool wanted = visitor.subscribe(s);
   active_[s.msg_id] = added_.size();
   added_.push_back(std::move(s));
