@@ -1,11 +1,13 @@
 // The ULog writer: a tiny file compared byte by byte with one laid out by hand from the PX4
-// v1.14 spec, misuse rejected, and a closed-loop run written as .ulg and read back through
-// the ULog reader: every topic, field, sample count, timestamp and value as the run logged it.
+// v1.14 spec, misuse rejected, a closed-loop run written as .ulg and read back through the
+// ULog reader (every topic, field, sample count, timestamp and value as the run logged it),
+// and the replay's ULog mapping on such a run, against the simulation's true wind.
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -13,11 +15,13 @@
 #include <catch2/catch.hpp>
 
 #include "faults.hpp"
+#include "flight_log.hpp"
 #include "leeway/core/angles.hpp"
 #include "leeway/core/rotation.hpp"
 #include "runner.hpp"
 #include "ulog.hpp"
 #include "ulog_writer.hpp"
+#include "wind_replay.hpp"
 
 using namespace leeway;
 using namespace leeway::loop;
@@ -357,4 +361,128 @@ TEST_CASE("ulog_writer: a closed-loop run read back through the reader, every to
   }
   CHECK(log.stats.syncs == seconds.size());
   CHECK(log.stats.unknown_messages == 0);
+}
+
+TEST_CASE("ulog_writer: end to end, the replay's ULog mapping on a simulated run against its true wind", "[loop][ulog]") {
+  // gentle: 4 m/s wind turning slowly, light turbulence, the PX4-class sensors (docs/scenarios.md).
+  Scenario sc = make_scenario("gentle");
+  sc.duration = 400;
+  std::vector<LogRow> rows;
+  const RunConfig cfg = table_config("gentle", GuidanceLaw::npfg, WindSource::px4_ekf2, 3);
+  run(sc, cfg, &rows);
+  const std::string path = out_path("gentle_npfg_px4_ekf2_seed3.ulg");
+  write_run_ulog(path, UlogRun{&sc, cfg.guidance, cfg.wind, cfg.seed}, rows);
+
+  const FlightLog f = load_ulog(path);
+  const ulog::Log lg = ulog::read(path, {"vehicle_attitude", "leeway_truth", "leeway_guidance"});
+  const ulog::TopicData* att = lg.find("vehicle_attitude");
+  const ulog::TopicData* truth = lg.find("leeway_truth");
+  const ulog::TopicData* guid = lg.find("leeway_guidance");
+  REQUIRE(att != nullptr);
+  REQUIRE(truth != nullptr);
+  REQUIRE(guid != nullptr);
+  REQUIRE(f.has_airspeed);
+  REQUIRE(f.has_autopilot_wind);
+  // The replay's 5 Hz grid starts at the first attitude sample; every grid time is a step
+  // time (10 Hz), and the truth at a step time is the one logged at the end of the step before.
+  const std::uint64_t t0 = att->timestamp.front();
+  std::map<std::uint64_t, std::size_t> truth_at, step_at;
+  for (std::size_t k = 0; k < truth->timestamp.size(); ++k) truth_at[truth->timestamp[k]] = k;
+  for (std::size_t k = 0; k < guid->timestamp.size(); ++k) step_at[guid->timestamp[k]] = k;
+
+  // The raw triangle's error is the air data's. Measured TAS = (1 + s) V + b (Pitot scale
+  // error s, offset b) along the measured heading, the true one turned by the heading bias d,
+  // and tilted by the measured pitch; the true air velocity is V along the true heading, level
+  // on a survey line. In the measured heading's frame, triangle - true wind is then
+  //   along: V cos d - TAS cos(pitch),   right: -V sin d,   V = (TAS - b) / (1 + s),
+  // plus white noise: GNSS velocity (sigma_v per axis), Pitot (sigma_a) along, heading noise
+  // (V sigma_psi) across.
+  const auto& sensors = sc.plant.sensors;
+  const double s_err = sensors.pitot.scale_error, b_err = sensors.pitot.offset, d_err = sensors.attitude.yaw_bias;
+  const WindTrack tri = raw_triangle(f);
+  const WindTrack zero = zero_wind(f);
+  WindTrack true_wind{"truth", "the simulation's true wind", {}, {}, {}, {}};
+  std::vector<double> along, right, want_along, want_right;
+  std::size_t ap_equal = 0;
+  double v_sum = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const std::uint64_t t = t0 + static_cast<std::uint64_t>(std::llround(f.t[i] * 1e6));
+    const auto k = truth_at.find(t);
+    const auto s = step_at.find(t);
+    REQUIRE(s != step_at.end());
+    // The `wind` topic read back is the autopilot's wind of that step.
+    const LogRow& row = rows[s->second];
+    if (f.ap_wind_n[i] == f32(row.wind_n) && f.ap_wind_e[i] == f32(row.wind_e)) ++ap_equal;
+    const bool have_truth = k != truth_at.end();
+    true_wind.n.push_back(have_truth ? truth->column("windspeed_north")[k->second] : std::nan(""));
+    true_wind.e.push_back(have_truth ? truth->column("windspeed_east")[k->second] : std::nan(""));
+    // Straight survey lines only (in a turn the nose is off the air course by about
+    // alpha sin(bank), which the triangle does not model).
+    if (!have_truth || guid->column("on_leg")[s->second] != 1 || !f.usable(i)) continue;
+    const double en = tri.n[i] - true_wind.n.back(), ee = tri.e[i] - true_wind.e.back();
+    const double c = std::cos(f.yaw[i]), sn = std::sin(f.yaw[i]);
+    along.push_back(en * c + ee * sn);
+    right.push_back(-en * sn + ee * c);
+    const double v = (f.tas[i] - b_err) / (1 + s_err);
+    want_along.push_back(v * std::cos(d_err) - f.tas[i] * std::cos(f.pitch[i]));
+    want_right.push_back(-v * std::sin(d_err));
+    v_sum += v;
+  }
+  CHECK(ap_equal == f.size());
+  REQUIRE(along.size() > 500);
+  const auto n = static_cast<double>(along.size());
+  const auto mean = [n](const std::vector<double>& x) {
+    double sum = 0;
+    for (double xi : x) sum += xi;
+    return sum / n;
+  };
+  const auto sd = [n](const std::vector<double>& x, double m) {
+    double ss = 0;
+    for (double xi : x) ss += (xi - m) * (xi - m);
+    return std::sqrt(ss / n);
+  };
+  const double m_along = mean(along), m_right = mean(right), v_mean = v_sum / n;
+  const double sd_along = sd(along, m_along), sd_right = sd(right, m_right);
+  const double sigma_v = sensors.gnss.velocity_noise_h, sigma_a = sensors.pitot.noise;
+  const double white_along = std::hypot(sigma_v, sigma_a);
+  const double white_right = std::hypot(sigma_v, v_mean * sensors.attitude.yaw_noise);
+  INFO("triangle - true wind on " << n << " line samples: mean along " << m_along << " (model " << mean(want_along)
+                                  << "), right " << m_right << " (model " << mean(want_right) << "); sd " << sd_along
+                                  << " / " << sd_right << " (white noise " << white_along << " / " << white_right << ")");
+  // The spread is the sensors' white noise, within 10 % (turbulence met with the GNSS latency).
+  CHECK(sd_along == Approx(white_along).epsilon(0.1));
+  CHECK(sd_right == Approx(white_right).epsilon(0.1));
+  // The mean is the model's, within 4 standard errors (counting every other sample as
+  // independent: the 5 Hz grid on 10 Hz steps).
+  CHECK(std::abs(m_along - mean(want_along)) < 4 * sd_along / std::sqrt(n / 2));
+  CHECK(std::abs(m_right - mean(want_right)) < 4 * sd_right / std::sqrt(n / 2));
+
+  // The scores: with the air data's model common to every estimator, even the true wind
+  // predicts the ground velocity only up to that model's bias; zero wind does worse.
+  const double bias = std::hypot(mean(want_along), mean(want_right));
+  const Score s_true = prediction_score(f, true_wind, 10), s_zero = prediction_score(f, zero, 10);
+  INFO("H = 10 s: true wind " << s_true.rms << ", zero wind " << s_zero.rms << ", air-data bias " << bias);
+  CHECK(s_true.pairs > 500);
+  CHECK(s_true.rms > bias);
+  CHECK(s_zero.rms > s_true.rms);
+  // Against the true wind: px4_ekf2 replayed from the file (5 Hz) errs as the same filter did
+  // in the loop (10 Hz, the `wind` topic), within 10 %; every estimator of the replay that
+  // uses the Pitot is nearer the truth than zero wind.
+  const auto err = [&](const WindTrack& w) { return rms_difference(f, w, true_wind).rms; };
+  const std::vector<WindTrack> tracks = all_estimators(f);
+  const auto track = [&](const std::string& key) -> const WindTrack& {
+    for (const WindTrack& w : tracks) {
+      if (w.key == key) return w;
+    }
+    FAIL("no estimator " << key);
+    return tracks.front();
+  };
+  CHECK(err(track("px4_ekf2")) == Approx(err(track("autopilot"))).epsilon(0.1));
+  // Against each other, the two differ by far less than the GNSS velocity noise (0.3 m/s).
+  CHECK(rms_difference(f, track("px4_ekf2"), track("autopilot")).rms < 0.1);
+  for (const WindTrack& w : tracks) {
+    INFO(w.key << ": RMS from the true wind " << err(w));
+    CHECK(std::isfinite(err(w)));
+    if (w.key != "zero" && w.key != "gnss_only") CHECK(err(w) < err(zero));
+  }
 }
