@@ -56,33 +56,16 @@ constexpr std::uint8_t kSyncMagic[8] = {0x2F, 0x73, 0x13, 0x20, 0x25, 0x0C, 0xBB
 
 }  // namespace
 
-UlogRecord& UlogRecord::u64(std::uint64_t v) {
-  put(v, 8, 'Q');
-  return *this;
-}
-UlogRecord& UlogRecord::i32(std::int32_t v) {
-  put(static_cast<std::uint32_t>(v), 4, 'i');
-  return *this;
-}
-UlogRecord& UlogRecord::u8(std::uint8_t v) {
-  put(v, 1, 'B');
-  return *this;
-}
-UlogRecord& UlogRecord::i8(std::int8_t v) {
-  put(static_cast<std::uint8_t>(v), 1, 'b');
-  return *this;
-}
-UlogRecord& UlogRecord::boolean(bool v) {
-  put(v ? 1u : 0u, 1, '?');
-  return *this;
-}
-UlogRecord& UlogRecord::f32(double v) {
-  put(float_bits(static_cast<float>(v)), 4, 'f');
-  return *this;
-}
-void UlogRecord::put(std::uint64_t bits, int size, char type) {
+UlogRecord& UlogRecord::u64(std::uint64_t v) { return put(v, 8, 'Q'); }
+UlogRecord& UlogRecord::i32(std::int32_t v) { return put(static_cast<std::uint32_t>(v), 4, 'i'); }
+UlogRecord& UlogRecord::u8(std::uint8_t v) { return put(v, 1, 'B'); }
+UlogRecord& UlogRecord::i8(std::int8_t v) { return put(static_cast<std::uint8_t>(v), 1, 'b'); }
+UlogRecord& UlogRecord::boolean(bool v) { return put(v ? 1u : 0u, 1, '?'); }
+UlogRecord& UlogRecord::f32(double v) { return put(float_bits(static_cast<float>(v)), 4, 'f'); }
+UlogRecord& UlogRecord::put(std::uint64_t bits, int size, char type) {
   append_le(bytes_, bits, size);
   types_.push_back(type);
+  return *this;
 }
 
 UlogWriter::UlogWriter(const std::string& path, std::uint64_t start_us) : path_(path) {
@@ -335,8 +318,10 @@ void write_run_ulog(const std::string& path, const UlogRun& run, const std::vect
   w.parameter("FW_R_LIM", static_cast<float>(rad_to_deg(sc.plant.aircraft.roll_limit)));
   w.parameter("LW_GUIDANCE", list_index(all_guidance_laws(), run.guidance));
   w.parameter("LW_WIND_SRC", list_index(all_wind_sources(), run.wind));
-  std::uint16_t id[topic_count];
-  for (std::uint16_t t = 0; t < topic_count; ++t) id[t] = w.subscribe(run_formats()[t].first);
+  std::uint16_t id[topic_count] = {};
+  for (std::uint16_t t = 0; t < topic_count; ++t) {
+    if (t != airspeed || sc.has_pitot) id[t] = w.subscribe(run_formats()[t].first);
+  }
 
   // Events in time order, each written before the first sample at or after its time (none
   // after the last sample: the run did not see them).

@@ -47,7 +47,7 @@ class UlogRecord {
   const std::string& types() const { return types_; }
 
  private:
-  void put(std::uint64_t bits, int size, char type);
+  UlogRecord& put(std::uint64_t bits, int size, char type);
   std::vector<std::uint8_t> bytes_;
   std::string types_;
 };
@@ -121,7 +121,8 @@ struct UlogRun {
   std::uint64_t seed = 1;
 };
 
-/// The topics of a run's .ulg, in subscription order (docs/tools.md: fields, sources, rates).
+/// The topics of a run's .ulg, in subscription order (docs/tools.md: fields, sources, rates);
+/// airspeed_validated only for an aircraft with an airspeed sensor.
 const std::vector<std::string>& run_ulog_topics();
 
 /// Writes a run log (runner.hpp's rows, in order) as a .ulg: info (sys_name "leeway", ver_sw,

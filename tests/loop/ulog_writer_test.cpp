@@ -486,3 +486,22 @@ TEST_CASE("ulog_writer: end to end, the replay's ULog mapping on a simulated run
     if (w.key != "zero" && w.key != "gnss_only") CHECK(err(w) < err(zero));
   }
 }
+
+TEST_CASE("ulog_writer: without an airspeed sensor there is no airspeed_validated", "[loop][ulog]") {
+  Scenario sc = make_scenario("no-pitot");
+  sc.duration = 60;
+  std::vector<LogRow> rows;
+  run(sc, RunConfig{"", GuidanceLaw::npfg, WindSource::gnss_only, 2}, &rows);
+  const std::string path = out_path("no_pitot.ulg");
+  write_run_ulog(path, UlogRun{&sc, GuidanceLaw::npfg, WindSource::gnss_only, 2}, rows);
+  const ulog::Log log = ulog::read(path);
+  std::vector<std::string> topics, want;
+  for (const auto& s : log.subscriptions) topics.push_back(s.topic);
+  for (const auto& t : run_ulog_topics()) {
+    if (t != "airspeed_validated") want.push_back(t);
+  }
+  CHECK(topics == want);
+  const FlightLog f = load_ulog(path);
+  CHECK_FALSE(f.has_airspeed);
+  CHECK(f.size() > 200);
+}
