@@ -81,19 +81,19 @@ UlogWriter::UlogWriter(const std::string& path, std::uint64_t start_us) : path_(
 }
 
 void UlogWriter::format(const std::string& name, const std::vector<UlogField>& fields) {
-  if (data_started_) throw std::logic_error("ulog: format '" + name + "' after the data section started");
-  if (!valid_name(name, false) || basic_type(name) != nullptr) throw std::invalid_argument("ulog: bad format name '" + name + "'");
-  if (formats_.count(name) != 0) throw std::invalid_argument("ulog: format '" + name + "' defined twice");
+  if (data_started_) misuse("format '" + name + "' after the data section started");
+  if (!valid_name(name, false) || basic_type(name) != nullptr) misuse("bad format name '" + name + "'");
+  if (formats_.count(name) != 0) misuse("format '" + name + "' defined twice");
   if (fields.empty() || fields[0].type != "uint64_t" || fields[0].name != "timestamp" || fields[0].count != 0) {
-    throw std::invalid_argument("ulog: format '" + name + "' must start with 'uint64_t timestamp'");
+    misuse("format '" + name + "' must start with 'uint64_t timestamp'");
   }
   Format f;
   std::string text = name + ":";
   for (const UlogField& field : fields) {
     const BasicType* t = basic_type(field.type);
-    if (t == nullptr) throw std::invalid_argument("ulog: format '" + name + "': unsupported type '" + field.type + "'");
+    if (t == nullptr) misuse("format '" + name + "': unsupported type '" + field.type + "'");
     if (!valid_name(field.name, true) || field.name.rfind("_padding", 0) == 0 || field.count < 0) {
-      throw std::invalid_argument("ulog: format '" + name + "': bad field '" + field.name + "'");
+      misuse("format '" + name + "': bad field '" + field.name + "'");
     }
     const std::size_t n = field.count > 0 ? static_cast<std::size_t>(field.count) : 1;
     f.types.append(n, t->letter);
@@ -107,8 +107,11 @@ void UlogWriter::format(const std::string& name, const std::vector<UlogField>& f
   formats_[name] = f;
 }
 
-void UlogWriter::key_value(char type, const std::string& key, const std::vector<std::uint8_t>& value) {
-  if (key.size() > 255) throw std::invalid_argument("ulog: key '" + key + "' is longer than 255 characters");
+void UlogWriter::key_value(char type, const std::string& key_type, const std::string& name,
+                           const std::vector<std::uint8_t>& value) {
+  if (!valid_name(name, false)) misuse("bad key '" + name + "'");
+  const std::string key = key_type + " " + name;
+  if (key.size() > 255) misuse("key '" + key + "' is longer than 255 characters");
   std::vector<std::uint8_t> body{static_cast<std::uint8_t>(key.size())};
   append_text(body, key);
   body.insert(body.end(), value.begin(), value.end());
@@ -116,35 +119,31 @@ void UlogWriter::key_value(char type, const std::string& key, const std::vector<
 }
 
 void UlogWriter::info(const std::string& key, const std::string& value) {
-  if (!valid_name(key, false)) throw std::invalid_argument("ulog: bad info key '" + key + "'");
-  key_value('I', "char[" + std::to_string(value.size()) + "] " + key, std::vector<std::uint8_t>(value.begin(), value.end()));
+  key_value('I', "char[" + std::to_string(value.size()) + "]", key, std::vector<std::uint8_t>(value.begin(), value.end()));
 }
 
 void UlogWriter::info(const std::string& key, std::int32_t value) {
-  if (!valid_name(key, false)) throw std::invalid_argument("ulog: bad info key '" + key + "'");
   std::vector<std::uint8_t> v;
   append_le(v, static_cast<std::uint32_t>(value), 4);
-  key_value('I', "int32_t " + key, v);
+  key_value('I', "int32_t", key, v);
 }
 
 void UlogWriter::parameter(const std::string& name, float value) {
-  if (!valid_name(name, false)) throw std::invalid_argument("ulog: bad parameter name '" + name + "'");
   std::vector<std::uint8_t> v;
   append_le(v, float_bits(value), 4);
-  key_value('P', "float " + name, v);
+  key_value('P', "float", name, v);
 }
 
 void UlogWriter::parameter(const std::string& name, std::int32_t value) {
-  if (!valid_name(name, false)) throw std::invalid_argument("ulog: bad parameter name '" + name + "'");
   std::vector<std::uint8_t> v;
   append_le(v, static_cast<std::uint32_t>(value), 4);
-  key_value('P', "int32_t " + name, v);
+  key_value('P', "int32_t", name, v);
 }
 
 std::uint16_t UlogWriter::subscribe(const std::string& format_name, std::uint8_t multi_id) {
   const auto it = formats_.find(format_name);
-  if (it == formats_.end()) throw std::invalid_argument("ulog: subscription to undefined format '" + format_name + "'");
-  if (subscriptions_.size() > std::numeric_limits<std::uint16_t>::max()) throw std::logic_error("ulog: too many subscriptions");
+  if (it == formats_.end()) misuse("subscription to undefined format '" + format_name + "'");
+  if (subscriptions_.size() > std::numeric_limits<std::uint16_t>::max()) misuse("too many subscriptions");
   const auto id = static_cast<std::uint16_t>(subscriptions_.size());
   std::vector<std::uint8_t> body{multi_id};
   append_le(body, id, 2);
@@ -156,17 +155,16 @@ std::uint16_t UlogWriter::subscribe(const std::string& format_name, std::uint8_t
 }
 
 void UlogWriter::data(std::uint16_t msg_id, const UlogRecord& record) {
-  if (msg_id >= subscriptions_.size()) throw std::invalid_argument("ulog: data for unknown msg_id " + std::to_string(msg_id));
+  if (msg_id >= subscriptions_.size()) misuse("data for unknown msg_id " + std::to_string(msg_id));
   Subscription& s = subscriptions_[msg_id];
   if (record.types() != s.format->types) {
-    throw std::invalid_argument("ulog: a record of types '" + record.types() + "' for '" + s.name + "' of types '" +
-                                s.format->types + "'");
+    misuse("a record of types '" + record.types() + "' for '" + s.name + "' of types '" + s.format->types + "'");
   }
   std::uint64_t t = 0;
   for (int i = 0; i < 8; ++i) t |= std::uint64_t(record.bytes()[static_cast<std::size_t>(i)]) << (8 * i);
   if (s.any && t <= s.last) {
-    throw std::invalid_argument("ulog: '" + s.name + "': timestamp " + std::to_string(t) + " does not increase (last " +
-                                std::to_string(s.last) + ")");
+    misuse("'" + s.name + "': timestamp " + std::to_string(t) + " does not increase (last " + std::to_string(s.last) +
+           ")");
   }
   s.any = true;
   s.last = t;
@@ -196,8 +194,7 @@ void UlogWriter::close() {
 
 void UlogWriter::message(char type, const std::vector<std::uint8_t>& body) {
   if (body.size() > std::numeric_limits<std::uint16_t>::max()) {
-    throw std::invalid_argument(std::string("ulog: a '") + type + "' message of " + std::to_string(body.size()) +
-                                " bytes (at most 65535)");
+    misuse(std::string("a '") + type + "' message of " + std::to_string(body.size()) + " bytes (at most 65535)");
   }
   std::vector<std::uint8_t> header;
   append_le(header, body.size(), 2);
@@ -210,6 +207,10 @@ void UlogWriter::message(char type, const std::vector<std::uint8_t>& body) {
 
 void UlogWriter::fail(const std::string& what) const {
   throw UlogWriteError(path_ + ": offset " + std::to_string(offset_) + ": " + what);
+}
+
+void UlogWriter::misuse(const std::string& what) const {
+  throw std::invalid_argument(path_ + ": offset " + std::to_string(offset_) + ": " + what);
 }
 
 // ---- a closed-loop run as a .ulg ----

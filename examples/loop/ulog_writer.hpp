@@ -58,8 +58,8 @@ enum class UlogLevel : char { emergency = '0', alert, critical, error, warning, 
 /// A ULog file being written. Formats go first (before the first subscription or logged
 /// string: the definitions section ends there); info and parameters may come at any time.
 /// Misuse (a bad name, a record that does not match its format, a timestamp that does not
-/// increase, a format after the data started) throws std::invalid_argument or
-/// std::logic_error naming it; an I/O failure throws UlogWriteError.
+/// increase, a format after the data started) throws std::invalid_argument, an I/O failure
+/// UlogWriteError; both say "<file>: offset <bytes written>: <what>".
 class UlogWriter {
  public:
   /// Creates `path` and writes the header (version 1, logging start `start_us`) and the flag
@@ -103,8 +103,10 @@ class UlogWriter {
     std::uint64_t last = 0;
   };
   void message(char type, const std::vector<std::uint8_t>& body);
-  void key_value(char type, const std::string& key, const std::vector<std::uint8_t>& value);
-  [[noreturn]] void fail(const std::string& what) const;
+  // An 'I' or 'P' message: key "<key_type> <name>", then the value's bytes.
+  void key_value(char type, const std::string& key_type, const std::string& name, const std::vector<std::uint8_t>& value);
+  [[noreturn]] void fail(const std::string& what) const;    // UlogWriteError
+  [[noreturn]] void misuse(const std::string& what) const;  // std::invalid_argument
   std::string path_;
   std::ofstream out_;
   std::uint64_t offset_ = 0;

@@ -135,7 +135,9 @@ TEST_CASE("ulog_writer: misuse and I/O failures are errors naming them", "[loop]
   CHECK_THROWS_AS(w.data(id, UlogRecord().u64(1)), std::invalid_argument);         // a field short
   CHECK_THROWS_AS(w.data(id + 1, UlogRecord().u64(1).f32(0)), std::invalid_argument);  // unknown msg_id
   w.data(id, UlogRecord().u64(5).f32(0));
-  CHECK_THROWS_WITH(w.data(id, UlogRecord().u64(5).f32(0)), Catch::Contains("'x'") && Catch::Contains("does not increase"));
+  CHECK_THROWS_WITH(w.data(id, UlogRecord().u64(5).f32(0)),
+                    Catch::Contains("misuse.ulg: offset ") && Catch::Contains("'x'") &&
+                        Catch::Contains("does not increase"));
   w.close();
 
   try {
@@ -264,8 +266,10 @@ TEST_CASE("ulog_writer: a closed-loop run read back through the reader, every to
   column(pos, "z", of_fix([](const LogRow& r) { return r.readings.gnss_position(2); }));
 
   const auto& asp = topic("airspeed_validated", step_t,
-                          {"timestamp", "true_airspeed_m_s", "airspeed_sensor_measurement_valid", "selected_airspeed_index"});
-  column(asp, "true_airspeed_m_s", of([](const LogRow& r) { return r.readings.airspeed_valid ? r.readings.airspeed : std::nan(""); }));
+                          {"timestamp", "true_airspeed_m_s", "airspeed_sensor_measurement_valid",
+                           "selected_airspeed_index"});
+  column(asp, "true_airspeed_m_s",
+         of([](const LogRow& r) { return r.readings.airspeed_valid ? r.readings.airspeed : std::nan(""); }));
   column(asp, "airspeed_sensor_measurement_valid", of([](const LogRow& r) { return r.readings.airspeed_valid ? 1 : 0; }));
   column(asp, "selected_airspeed_index", of([](const LogRow& r) { return r.readings.airspeed_valid ? 1 : -1; }));
 
@@ -278,7 +282,8 @@ TEST_CASE("ulog_writer: a closed-loop run read back through the reader, every to
   column(lpos, "vy", of([](const LogRow& r) { return r.velocity(1); }));
   column(lpos, "z_valid", of([](const LogRow& r) { return r.readings.baro_valid ? 1 : 0; }));
 
-  const auto& wind = topic("wind", step_t, {"timestamp", "windspeed_north", "windspeed_east", "variance_north", "variance_east"});
+  const auto& wind =
+      topic("wind", step_t, {"timestamp", "windspeed_north", "windspeed_east", "variance_north", "variance_east"});
   column(wind, "windspeed_north", of([](const LogRow& r) { return r.wind_n; }));
   column(wind, "windspeed_east", of([](const LogRow& r) { return r.wind_e; }));
   column(wind, "variance_north", of([](const LogRow& r) { return r.wind_variance(0); }));
@@ -310,7 +315,8 @@ TEST_CASE("ulog_writer: a closed-loop run read back through the reader, every to
   column(ws, "airspeed_fault", of([](const LogRow& r) { return r.diag.airspeed_fault ? 1 : 0; }));
 
   const auto& truth = topic("leeway_truth", end_t,
-                            {"timestamp", "x", "y", "z", "windspeed_north", "windspeed_east", "windspeed_down", "cross_track"});
+                            {"timestamp", "x", "y", "z", "windspeed_north", "windspeed_east", "windspeed_down",
+                             "cross_track"});
   column(truth, "x", of([](const LogRow& r) { return r.north; }));
   column(truth, "y", of([](const LogRow& r) { return r.east; }));
   column(truth, "z", of([](const LogRow& r) { return -r.alt; }));
