@@ -122,12 +122,6 @@ void UlogWriter::info(const std::string& key, const std::string& value) {
   key_value('I', "char[" + std::to_string(value.size()) + "]", key, std::vector<std::uint8_t>(value.begin(), value.end()));
 }
 
-void UlogWriter::info(const std::string& key, std::int32_t value) {
-  std::vector<std::uint8_t> v;
-  append_le(v, static_cast<std::uint32_t>(value), 4);
-  key_value('I', "int32_t", key, v);
-}
-
 void UlogWriter::parameter(const std::string& name, float value) {
   std::vector<std::uint8_t> v;
   append_le(v, float_bits(value), 4);

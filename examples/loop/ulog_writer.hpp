@@ -71,9 +71,8 @@ class UlogWriter {
   /// _padding0` rounds the size up to a multiple of 8 and is not logged (the spec allows a
   /// last padding field to be left out of the data).
   void format(const std::string& name, const std::vector<UlogField>& fields);
-  /// Info 'I': `char[len] key` = text, or `int32_t key` = value.
+  /// Info 'I': `char[len] key` = text.
   void info(const std::string& key, const std::string& value);
-  void info(const std::string& key, std::int32_t value);
   /// Parameter 'P' (the spec allows int32_t and float only).
   void parameter(const std::string& name, float value);
   void parameter(const std::string& name, std::int32_t value);

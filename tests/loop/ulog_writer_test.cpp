@@ -68,6 +68,7 @@ TEST_CASE("ulog_writer: a tiny file, byte by byte as the spec lays it out", "[lo
     w.data(id, UlogRecord().u64(1000).f32(0.5));
     w.log(UlogLevel::info, 2000, "hi");
     w.sync();
+    CHECK(w.offset() == 16 + 43 + 53 + 26 + 16 + 7 + 17 + 14 + 11);  // the messages below
     w.close();
   }
   std::vector<std::uint8_t> e;
