@@ -216,7 +216,7 @@ void Reader::read(Visitor& visitor) {
                                   ? meta_.appended_offsets[segment]
                                   : stats_.bytes;
     if (next(end)) {
-      definitions_message(visitor, in_data);
+      dispatch(visitor, in_data);
       continue;
     }
     if (end == stats_.bytes) break;
@@ -227,7 +227,7 @@ void Reader::read(Visitor& visitor) {
   }
 }
 
-void Reader::definitions_message(Visitor& visitor, bool& in_data) {
+void Reader::dispatch(Visitor& visitor, bool& in_data) {
   switch (type_) {
     case 'B': flag_bits(); return;
     case 'F': format(); return;
@@ -282,7 +282,7 @@ void Reader::format() {
     if (item.empty()) continue;
     const auto space = item.find(' ');
     if (space == std::string::npos)
-      fail("format '" + name + "': field '" + item + "' without a type and a name");
+      fail(std::string("format '").append(name).append("': field '").append(item).append("' without a type and a name"));
     FormatField f;
     f.type = item.substr(0, space);
     f.name = trimmed(item.substr(space + 1));
@@ -294,8 +294,8 @@ void Reader::format() {
       const auto r = std::from_chars(count.data(), count.data() + count.size(), n);
       if (close == std::string::npos || close + 1 != f.type.size() || count.empty() ||
           r.ec != std::errc{} || r.ptr != count.data() + count.size() || n == 0 || n > kMaxSample)
-        fail("format '" + name + "': array size '" + count + "' of field '" + f.name +
-             "' is not a number from 1 to 65533");
+        fail(std::string("format '").append(name).append("': array size '").append(count).append("' of field '")
+                 .append(f.name).append("' is not a number from 1 to 65533"));
       f.count = n;
       f.type = f.type.substr(0, open);
     }

@@ -186,7 +186,7 @@ class Reader {
   };
   bool next(std::uint64_t end);  // reads the next message before `end` into msg_; false at the end
   void header();
-  void definitions_message(Visitor& visitor, bool& in_data);
+  void dispatch(Visitor& visitor, bool& in_data);  // the message at hand, by its type
   void data_message(Visitor& visitor);
   void flag_bits();
   void format();
@@ -224,12 +224,13 @@ struct TopicData {
   const std::vector<double>& column(const std::string& name) const;
 };
 
-/// Which topics read() keeps: every topic, or those named.
+/// Which topics read() keeps: every topic, or those named. `{}` is every topic;
+/// `TopicFilter(std::vector<std::string>{})` keeps none (the metadata alone).
 class TopicFilter {
  public:
   /// Every topic.
   TopicFilter() = default;
-  /// The topics named (none when empty).
+  /// The topics named.
   TopicFilter(std::initializer_list<std::string> names) : every_(false), names_(names) {}
   explicit TopicFilter(std::vector<std::string> names) : every_(false), names_(std::move(names)) {}
   bool operator()(const std::string& topic) const;
