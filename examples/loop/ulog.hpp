@@ -171,7 +171,7 @@ class Reader {
  public:
   /// `name` is the file named in errors.
   Reader(std::istream& in, std::string name, const ReaderOptions& options = {});
-  /// Reads the whole file; the metadata is complete afterwards.
+  /// Reads the whole file (once per Reader); the metadata is complete afterwards.
   void read(Visitor& visitor);
   const Metadata& metadata() const { return meta_; }
   const ReadStats& stats() const { return stats_; }

@@ -486,6 +486,13 @@ TEST_CASE("ulog: a truncated or corrupt file is a UlogError naming the file, the
         at(good.size(), "data message of 't' has 30 bytes, its format 49 to 52"));
   CHECK(error_of(good + message('\0', "xyz")) == at(good.size(), "message of type 0 (zero-filled or corrupt data)"));
   CHECK(error_of(good + message('S', "12345678")) == at(good.size(), "sync message ('S') without the sync bytes"));
+  CHECK(error_of(good + message('R', Bytes().le(5, 2).b)) ==
+        at(good.size(), "remove-logged message for msg_id 5, which is not logged"));
+  CHECK(error_of(good + message('L', "abc")) == at(good.size(), "logging message ('L') too short"));
+  CHECK(error_of(file_header() + message('I', key_value("int32_t x", "ab"))) ==
+        at(16, "info message ('I') 'x' of type int32_t has 2 bytes of value, not 4"));
+  CHECK(error_of(file_header() + message('P', key_value("quaternion q", "abcd"))) ==
+        at(16, "parameter key 'quaternion q' without a basic type"));
 }
 
 TEST_CASE("ulog: a missing file is a UlogError naming it") {
