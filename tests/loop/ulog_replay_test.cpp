@@ -202,3 +202,26 @@ TEST_CASE("ulog mapping: a file that is not ULog is a one-line error naming it",
   CHECK(r.code == 2);
   CHECK(r.err == "replay_flight: " + bad + ": byte 0: not a ULog file (bad magic)\n");
 }
+
+TEST_CASE("ulog mapping: a .ulg whose writing stopped mid-message is read up to the cut, and says so", "[replay]") {
+  LEEWAY_REQUIRE_DATA_SET(dir, "ulog");
+  const std::string out = std::string(LEEWAY_TEST_OUT) + "/ulog_replay";
+  std::filesystem::create_directories(out);
+  const std::string cut = out + "/sample_log_small_cut.ulg";
+  const std::size_t keep = 900000;  // of 921631 bytes: within the data section
+  {
+    std::ifstream in(dir + "/sample_log_small.ulg", std::ios::binary);
+    std::string bytes(keep, '\0');
+    in.read(&bytes[0], static_cast<std::streamsize>(keep));
+    REQUIRE(static_cast<std::size_t>(in.gcount()) == keep);
+    std::ofstream(cut, std::ios::binary) << bytes;
+  }
+  const FlightLog f = load_flight(cut, "ulog");
+  REQUIRE(f.sources.size() == 7u);
+  const std::string prefix = "file cut off at byte ";
+  REQUIRE(f.sources.back().rfind(prefix, 0) == 0);
+  const std::size_t at = std::stoul(f.sources.back().substr(prefix.size()));
+  CHECK(at < keep);
+  CHECK(keep - at < 3 + 65535u);  // the last message began there: at most one message long
+  CHECK(f.size() >= 30u);         // most of the 6.5 s of attitude are before the cut
+}
