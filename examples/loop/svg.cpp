@@ -153,6 +153,11 @@ void write_svg(const std::string& path, const Figure& fig) {
     std::fprintf(f, "<text transform='translate(%.1f,%.1f) rotate(-90)' text-anchor='middle'>%s</text>\n", x0 - 52,
                  y0 + ph / 2, esc(panel.y_label).c_str());
     std::fprintf(f, "<g clip-path='url(#clip%zu)' fill='none'>\n", p);
+    for (const Shade& sh : fig.shades) {
+      std::fprintf(f, "<rect class='shade' x='%.1f' y='%.1f' width='%.1f' height='%.1f' fill='#000000' fill-opacity='0.1'>",
+                   X(sh.from), y0, X(sh.to) - X(sh.from), ph);
+      std::fprintf(f, "<title>%s</title></rect>\n", esc(sh.label).c_str());
+    }
     for (const auto& s : panel.series) {
       // One polyline per run of finite samples.
       const std::size_t n = std::min(s.x.size(), s.y.size());

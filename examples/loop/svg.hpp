@@ -31,6 +31,12 @@ struct Panel {
   double y_lo = 0, y_hi = 1;
 };
 
+/// An x interval shaded in every panel, behind the series (`label`: its tooltip).
+struct Shade {
+  double from = 0, to = 0;
+  std::string label;
+};
+
 /// A figure of panels in a grid sharing the x range; `equal_axes` draws an x-y map (one
 /// panel, same scale on both axes, for routes and tracks).
 struct Figure {
@@ -42,6 +48,7 @@ struct Figure {
   int width = 900;         ///< plot area width of one panel plus margins [px]
   int panel_height = 260;  ///< [px]
   bool legend = true;      ///< a legend column right of each panel
+  std::vector<Shade> shades;  ///< drawn as <rect class='shade'> with a <title>
 };
 
 /// Writes the figure as a standalone SVG file; throws std::runtime_error if it cannot.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <initializer_list>
 #include <stdexcept>
+#include <utility>
 
 #include "csv.hpp"
 
@@ -38,7 +39,7 @@ bool triangle_inputs(const FlightLog& f, std::size_t i) {
 }  // namespace
 
 WindTrack raw_triangle(const FlightLog& f) {
-  WindTrack w{"triangle", "raw 3-D triangle", {}, {}, {}, {}};
+  WindTrack w{"triangle", "raw 3-D triangle"};
   Vector3<double> last = Vector3<double>::Zero();
   for (std::size_t i = 0; i < f.size(); ++i) {
     if (!triangle_inputs(f, i)) {
@@ -62,7 +63,7 @@ WindTrack raw_triangle(const FlightLog& f) {
 }
 
 WindTrack pitot_triangle(const FlightLog& f) {
-  WindTrack w{"triangle_2d", "raw 2-D triangle (level)", {}, {}, {}, {}};
+  WindTrack w{"triangle_2d", "raw 2-D triangle (level)"};
   Vector2<double> last = Vector2<double>::Zero();
   for (std::size_t i = 0; i < f.size(); ++i) {
     Vector2<double> v;
@@ -77,7 +78,7 @@ WindTrack pitot_triangle(const FlightLog& f) {
 WindTrack low_pass(const FlightLog& f, double tau_s) {
   const WindTrack raw = raw_triangle(f);
   const int tau = static_cast<int>(std::lround(tau_s));
-  WindTrack w{"lowpass" + std::to_string(tau), "low-pass of the triangle, tau " + std::to_string(tau) + " s", {}, {}, {}, {}};
+  WindTrack w{"lowpass" + std::to_string(tau), "low-pass of the triangle, tau " + std::to_string(tau) + " s"};
   // A row without the triangle's inputs is skipped: the next update spans the time since the last.
   double n = 0, e = 0, since = 0;
   bool seeded = false;
@@ -96,10 +97,10 @@ WindTrack low_pass(const FlightLog& f, double tau_s) {
   return w;
 }
 
-WindTrack autopilot_wind(const FlightLog& f) { return {"autopilot", "the autopilot's own estimate", f.ap_wind_n, f.ap_wind_e, {}, {}}; }
+WindTrack autopilot_wind(const FlightLog& f) { return {"autopilot", "the autopilot's own estimate", f.ap_wind_n, f.ap_wind_e}; }
 
 WindTrack zero_wind(const FlightLog& f) {
-  return {"zero", "zero wind", std::vector<double>(f.size(), 0.0), std::vector<double>(f.size(), 0.0), {}, {}};
+  return {"zero", "zero wind", std::vector<double>(f.size(), 0.0), std::vector<double>(f.size(), 0.0)};
 }
 
 namespace {
@@ -118,17 +119,19 @@ WindTrack wind_ekf_track(const FlightLog& f, WindTrack w, const WindEkf<double>:
     const Vector2<double> e = ekf.initialized() ? ekf.wind() : Vector2<double>::Zero();
     w.n.push_back(e(0));
     w.e.push_back(e(1));
+    // Its airspeed model z = k |v_ground - w|: the true airspeed is the reading / k.
+    w.tas_factor.push_back(ekf.initialized() ? 1.0 / ekf.scale() : 1.0);
   }
   return w;
 }
 }  // namespace
 
 WindTrack wind_ekf(const FlightLog& f) {
-  return wind_ekf_track(f, {"wind_ekf", "leeway WindEkf (leeway's defaults)", {}, {}, {}, {}}, WindEkf<double>::Params{});
+  return wind_ekf_track(f, {"wind_ekf", "leeway WindEkf (leeway's defaults)"}, WindEkf<double>::Params{});
 }
 
 WindTrack px4_wind_estimator(const FlightLog& f) {
-  return wind_ekf_track(f, {"px4_wind_estimator", "PX4 airspeed selector's WindEstimator (WindEkf, PX4 v1.14 preset)", {}, {}, {}, {}},
+  return wind_ekf_track(f, {"px4_wind_estimator", "PX4 airspeed selector's WindEstimator (WindEkf, PX4 v1.14 preset)"},
                         WindEkf<double>::Params::px4_v114());
 }
 
@@ -136,7 +139,7 @@ WindTrack px4_ekf2(const FlightLog& f) {
   // The autopilot's px4_ekf2 cycle at every sample: predict on the logged body rates' yaw rate,
   // then GNSS velocity, true airspeed (above EKF2_ARSP_THR) and the synthetic sideslip, each
   // when its inputs are there (the yaw rate is 0 without the rates and the attitude).
-  WindTrack w{"px4_ekf2", "stock PX4, EKF2-like (leeway Ekf2Wind; not EKF2's own output)", {}, {}, {}, {}};
+  WindTrack w{"px4_ekf2", "stock PX4, EKF2-like (leeway Ekf2Wind; not EKF2's own output)"};
   Ekf2Wind<double> ekf;
   for (std::size_t i = 0; i < f.size(); ++i) {
     const double cp = std::cos(f.pitch[i]);
@@ -165,7 +168,7 @@ WindTrack px4_ekf2(const FlightLog& f) {
 }
 
 WindTrack gnss_only(const FlightLog& f) {
-  WindTrack w{"gnss_only", "leeway GNSS-only (turns)", {}, {}, {}, {}};
+  WindTrack w{"gnss_only", "leeway GNSS-only (turns)"};
   GnssWindEstimator<double> est;
   Vector2<double> last = Vector2<double>::Zero();
   double va = 0;
@@ -181,12 +184,14 @@ WindTrack gnss_only(const FlightLog& f) {
     w.e.push_back(last(1));
     w.airspeed.push_back(va > 0 ? va : std::hypot(f.gps_vn[i], f.gps_ve[i]));
   }
+  w.level_airspeed = true;  // v_ground = V_a (cos yaw, sin yaw) + w
   return w;
 }
 
 WindTrack spsa_tracker(const FlightLog& f) {
-  WindTrack w{"tracker", "leeway SPSA tracker (engineered)", {}, {}, {}, {}};
+  WindTrack w{"tracker", "leeway SPSA tracker (engineered)"};
   SpsaWindTracker<double> t;
+  TrackerOutput<double> out;  // a rejected step keeps the last output
   for (std::size_t i = 0; i < f.size(); ++i) {
     // A missing reading is passed as invalid (and 0).
     const bool attitude = attitude_at(f, i), gnss = gnss_at(f, i), air = std::isfinite(f.tas[i]);
@@ -202,11 +207,14 @@ WindTrack spsa_tracker(const FlightLog& f) {
     in.airspeed = air ? f.tas[i] : 0.0;
     in.airspeed_valid = f.has_airspeed && air && f.fault[i] == 0;
     // Its step is a whole cycle: over a gap, one step of its longest accepted length.
-    TrackerOutput<double> out;
     (void)t.step(in, std::min(f.step(i), t.params().max_dt), out);
     w.n.push_back(out.wind(0));
     w.e.push_back(out.wind(1));
-    if (!f.has_airspeed) w.airspeed.push_back(out.airspeed > 0 ? out.airspeed : 16.0);
+    // Its model k V R(yaw + delta): with the sensor V = TAS cos(pitch) and k its scale; in its
+    // mode without one (no sensor, or a latched Pitot fault) V = its airspeed x cos(pitch).
+    w.tas_factor.push_back(out.airspeed_scale);
+    w.heading_bias.push_back(out.heading_bias);
+    w.airspeed.push_back(out.airspeed > 0 ? out.airspeed : std::nan(""));
   }
   return w;
 }
@@ -278,7 +286,31 @@ void check_horizon(const FlightLog& f, double horizon_s) {
   }
 }
 
-Score prediction_score(const FlightLog& f, const WindTrack& w, double horizon_s) {
+namespace {
+// The horizontal air velocity that track `w` predicts at row j from its model at row i: its
+// heading and horizontal airspeed.
+std::pair<double, double> predicted_air_velocity(const FlightLog& f, const WindTrack& w, std::size_t i, std::size_t j,
+                                       AirModel model, double fallback_airspeed) {
+  const double own = w.airspeed.empty() ? std::nan("") : w.airspeed[i];
+  const double cp = std::cos(f.pitch[j]);
+  double yaw = f.yaw[j], va = 0;
+  if (model == AirModel::common) {
+    va = (f.has_airspeed ? f.tas[j] : std::isfinite(own) ? own : fallback_airspeed) * cp;
+  } else {
+    if (!w.heading_bias.empty()) yaw += w.heading_bias[i];
+    if (std::isfinite(own)) {
+      va = w.level_airspeed ? own : own * cp;
+    } else if (f.has_airspeed) {
+      va = (w.tas_factor.empty() ? 1.0 : w.tas_factor[i]) * f.tas[j] * cp;
+    } else {
+      va = fallback_airspeed * cp;
+    }
+  }
+  return {yaw, va};
+}
+}  // namespace
+
+Score prediction_score(const FlightLog& f, const WindTrack& w, double horizon_s, AirModel model) {
   const double fallback_airspeed = f.has_airspeed ? 0.0 : mean_ground_speed(f);
   double sum = 0;
   Score s;
@@ -286,10 +318,9 @@ Score prediction_score(const FlightLog& f, const WindTrack& w, double horizon_s)
     if (!f.usable(i)) continue;
     const std::size_t j = horizon_row(f, i, horizon_s);
     if (j == kNoRow || !f.usable(j)) continue;
-    double va = f.tas[j];
-    if (!f.has_airspeed) va = w.airspeed.empty() ? fallback_airspeed : w.airspeed[i];
-    if (!finite({w.n[i], w.e[i], va})) continue;  // the track has no value here (the autopilot's, missing)
-    const Vector2<double> pred = ground_velocity(f.yaw[j], va * std::cos(f.pitch[j]), Vector2<double>(w.n[i], w.e[i]));
+    if (!finite({w.n[i], w.e[i]})) continue;  // the track has no value here (the autopilot's, missing)
+    const auto [heading, airspeed] = predicted_air_velocity(f, w, i, j, model, fallback_airspeed);
+    const Vector2<double> pred = ground_velocity(heading, airspeed, Vector2<double>(w.n[i], w.e[i]));
     const double en = f.gps_vn[j] - pred(0), ee = f.gps_ve[j] - pred(1);
     sum += en * en + ee * ee;
     ++s.pairs;

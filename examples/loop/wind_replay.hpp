@@ -1,15 +1,18 @@
-// Wind estimators replayed over a real flight, and the truth-free score that judges them:
+// Wind estimators replayed over a real flight, and the truth-free scores that judge them:
 // how well the wind estimated at time t predicts the GNSS ground velocity at t + H from the
-// airspeed and heading at t + H (horizontal air velocity = true airspeed x cos(pitch) along
-// yaw). The autopilot's own estimate, zero wind and low-passes of the raw triangle are the
-// references (measured independently on the ALFA files); leeway's estimators are scored
-// beside them. Every estimator steps over the log's real time steps and skips, at a row, the
+// airspeed and heading at t + H. The common-model score takes the horizontal air velocity as
+// the logged true airspeed x cos(pitch) along the logged yaw for every estimator; the fair
+// score takes it from each estimator's own air-data model at t (its airspeed scale, heading
+// bias or airspeed estimate: WindTrack). The autopilot's own estimate, zero wind and
+// low-passes of the raw triangle are the references (measured independently on the ALFA
+// files, with the common model); leeway's estimators are scored beside them. Every estimator steps over the log's real time steps and skips, at a row, the
 // update whose reading is missing there (NaN: flight_log.hpp); pairs are found by time.
 #pragma once
 
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flight_log.hpp"
@@ -18,13 +21,35 @@ namespace leeway::loop {
 
 /// One estimator's wind (toward, NED) at every sample, using data up to that sample only.
 struct WindTrack {
+  WindTrack(std::string key_, std::string label_, std::vector<double> n_ = {}, std::vector<double> e_ = {})
+      : key(std::move(key_)), label(std::move(label_)), n(std::move(n_)), e(std::move(e_)) {}
   std::string key;    ///< short name used in files ("wind_ekf")
   std::string label;  ///< human-readable name
   std::vector<double> n, e;
   /// Vertical wind (down) for estimators that give one (else empty).
   std::vector<double> d;
-  /// Airspeed the estimator implies, for flights without an airspeed sensor (else empty).
+  // The estimator's own air-data model at every sample, from data up to it (the fair score):
+  // the horizontal air velocity it predicts is tas_factor x TAS cos(pitch) along yaw +
+  // heading_bias, or, where `airspeed` has a value, that airspeed (x cos(pitch) unless
+  // `level_airspeed`) along yaw + heading_bias. What an estimator does not model is the
+  // identity (factor 1, bias 0, the sensor's airspeed).
+  /// Factor on the logged true airspeed (empty: 1): 1 / WindEkf::scale() (the WindEkf's k is
+  /// measured / true), the tracker's airspeed_scale (true / measured).
+  std::vector<double> tas_factor;
+  /// Added to the logged yaw [rad] (empty: 0): the tracker's heading_bias (true - measured).
+  std::vector<double> heading_bias;
+  /// The estimator's own airspeed where it predicts with it instead of the sensor's [m/s]
+  /// (NaN where it uses the sensor; empty: never): GNSS-only's V_a, the tracker's airspeed in
+  /// its mode without a sensor. The common-model score uses it on flights without a sensor.
   std::vector<double> airspeed;
+  /// `airspeed` is horizontal (GNSS-only's model v_ground = V_a (cos yaw, sin yaw) + w).
+  bool level_airspeed = false;
+};
+
+/// Which air-data model a prediction uses (prediction_score()).
+enum class AirModel {
+  own,     ///< the fair score: the estimator's own model (WindTrack)
+  common,  ///< the common-model score: the logged true airspeed along the logged yaw for all
 };
 
 /// Root mean square and the number of pairs it was taken over.
@@ -79,9 +104,14 @@ std::size_t scorable_pairs(const FlightLog& f, double horizon_s);
 void check_horizon(const FlightLog& f, double horizon_s);
 
 /// RMS of |v_gnss(t+H) - (w(t) + v_air(t+H))| over pairs of usable rows H apart (horizon_row())
-/// where the track has a value at t. Without an airspeed sensor, v_air uses the track's own
-/// airspeed (or, for a track without one, the mean ground speed of the usable samples).
-Score prediction_score(const FlightLog& f, const WindTrack& w, double horizon_s);
+/// where the track has a value at t (the same pairs for both models). The common model:
+/// v_air = TAS(t+H) cos(pitch(t+H)) along yaw(t+H); without an airspeed sensor the track's
+/// own airspeed at t stands for TAS (or, for a track without one, the mean ground speed of the
+/// usable samples). The own model: v_air = k(t) TAS(t+H) cos(pitch(t+H)) along yaw(t+H) + b(t)
+/// with the track's factor k and heading bias b, or its own airspeed at t where it has one
+/// (x cos(pitch(t+H)) unless level_airspeed); without a sensor and an own airspeed, as the
+/// common model.
+Score prediction_score(const FlightLog& f, const WindTrack& w, double horizon_s, AirModel model);
 /// RMS of the horizontal difference between two tracks over usable samples where both have one.
 Score rms_difference(const FlightLog& f, const WindTrack& a, const WindTrack& b);
 

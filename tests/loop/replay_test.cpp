@@ -76,15 +76,15 @@ TEST_CASE("the score reproduces the reference figures of the four ALFA flights w
       const auto it = ref.find(w.key);
       if (it == ref.end()) continue;
       INFO(kFiles[k] << " " << w.key);
-      CHECK(prediction_score(f, w, 1.0).rms == Approx(it->second[static_cast<std::size_t>(k)][0]).margin(0.0051));
-      CHECK(prediction_score(f, w, 10.0).rms == Approx(it->second[static_cast<std::size_t>(k)][1]).margin(0.0051));
+      CHECK(prediction_score(f, w, 1.0, AirModel::common).rms == Approx(it->second[static_cast<std::size_t>(k)][0]).margin(0.0051));
+      CHECK(prediction_score(f, w, 10.0, AirModel::common).rms == Approx(it->second[static_cast<std::size_t>(k)][1]).margin(0.0051));
     }
   }
   // 16-37-39_1 has 145 usable pairs at H = 1 s and 100 at H = 10 s: too few to
   // assert anything on.
   const FlightLog short_flight = load_alfa(alfa(alfa_dir, kFiles[1]));
-  CHECK(prediction_score(short_flight, zero_wind(short_flight), 1.0).pairs == 145u);
-  CHECK(prediction_score(short_flight, zero_wind(short_flight), 10.0).pairs == 100u);
+  CHECK(prediction_score(short_flight, zero_wind(short_flight), 1.0, AirModel::common).pairs == 145u);
+  CHECK(prediction_score(short_flight, zero_wind(short_flight), 10.0, AirModel::common).pairs == 100u);
 }
 
 TEST_CASE("the WindEkf beats the autopilot and both low-passes at H = 10 s", "[replay]") {
@@ -98,12 +98,12 @@ TEST_CASE("the WindEkf beats the autopilot and both low-passes at H = 10 s", "[r
   const double measured[3] = {2.00, 1.76, 2.45};
   for (int i = 0; i < 3; ++i) {
     const FlightLog f = load_alfa(alfa(alfa_dir, kFiles[files[i]]));
-    const double ekf = prediction_score(f, wind_ekf(f), 10.0).rms;
+    const double ekf = prediction_score(f, wind_ekf(f), 10.0, AirModel::common).rms;
     INFO(kFiles[files[i]] << ": WindEkf " << ekf);
     CHECK(ekf == Approx(measured[i]).margin(0.02));
     for (const WindTrack& ref : {autopilot_wind(f), low_pass(f, 10.0), low_pass(f, 30.0)}) {
       INFO(ref.key);
-      CHECK(ekf < prediction_score(f, ref, 10.0).rms);
+      CHECK(ekf < prediction_score(f, ref, 10.0, AirModel::common).rms);
     }
   }
 }
@@ -119,10 +119,10 @@ TEST_CASE("without airspeed, the GNSS-only mode beats zero wind at H = 10 s", "[
   for (int i = 0; i < 2; ++i) {
     const FlightLog f = load_alfa(alfa(alfa_dir, files[i]));
     REQUIRE_FALSE(f.has_airspeed);
-    const double g = prediction_score(f, gnss_only(f), 10.0).rms;
+    const double g = prediction_score(f, gnss_only(f), 10.0, AirModel::common).rms;
     INFO(files[i] << ": GNSS-only " << g);
     CHECK(g == Approx(measured[i]).margin(0.02));
-    CHECK(g < prediction_score(f, zero_wind(f), 10.0).rms);
+    CHECK(g < prediction_score(f, zero_wind(f), 10.0, AirModel::common).rms);
   }
 }
 
@@ -191,11 +191,11 @@ TEST_CASE("the px4 mapping reads ulog2csv topic files like the alfa mapping", "[
   // Same samples, same estimators, same score (the ALFA copy was cut at the fault).
   const FlightLog& cut = p;
   for (const auto& w : all_estimators(cut)) {
-    const Score s1 = prediction_score(cut, w, 10.0);
+    const Score s1 = prediction_score(cut, w, 10.0, AirModel::common);
     REQUIRE(s1.pairs > 300u);
     REQUIRE(std::isfinite(s1.rms));
   }
-  CHECK(prediction_score(p, zero_wind(p), 1.0).rms == Approx(3.18).margin(0.0051));
+  CHECK(prediction_score(p, zero_wind(p), 1.0, AirModel::common).rms == Approx(3.18).margin(0.0051));
   // A missing topic is named.
   std::filesystem::remove(prefix + "_wind_0.csv");
   CHECK_THROWS_WITH(load_px4(prefix + "_vehicle_attitude_0.csv"), Catch::Contains("wind") && Catch::Contains("missing file"));
@@ -209,15 +209,22 @@ TEST_CASE("replay_flight: outputs in DIR, exit code 2 on bad input", "[replay]")
   const std::string stem = std::filesystem::path(kFiles[3]).stem().string();
   CHECK(std::filesystem::file_size(d + "/" + stem + "_estimates.csv") > 10000u);
   CHECK(std::filesystem::file_size(d + "/" + stem + "_wind.svg") > 1000u);
-  // The score table beside the markdown: one row per estimator, the RMS and pairs per horizon.
+  // The score table beside the markdown: one row per estimator, both scores and the pairs per horizon.
   CHECK(std::filesystem::file_size(d + "/" + stem + "_scores.md") > 100u);
   const CsvTable scores = CsvTable::read(d + "/" + stem + "_scores.csv");
-  CHECK(scores.header() == std::vector<std::string>{"estimator_name", "prediction_rms_1s_mps", "pairs_1s_count",
-                                                    "prediction_rms_10s_mps", "pairs_10s_count", "rms_vs_autopilot_mps"});
-  CHECK(scores.rows() == all_estimators(load_alfa(alfa(alfa_dir, kFiles[3]))).size());
+  CHECK(scores.header() == std::vector<std::string>{"estimator_name", "fair_rms_1s_mps", "common_rms_1s_mps",
+                                                    "pairs_1s_count", "fair_rms_10s_mps", "common_rms_10s_mps",
+                                                    "pairs_10s_count", "rms_vs_autopilot_mps"});
+  const FlightLog f = load_alfa(alfa(alfa_dir, kFiles[3]));
+  const std::vector<WindTrack> tracks = all_estimators(f);
+  REQUIRE(scores.rows() == tracks.size());
   for (std::size_t r = 0; r < scores.rows(); ++r) {
-    CHECK(scores.number(r, 1) > 0);
-    CHECK(scores.cell(r, 5).empty() == (scores.cell(r, 0) == "autopilot"));
+    INFO(tracks[r].key);
+    CHECK(scores.cell(r, 0) == tracks[r].key);
+    CHECK(scores.number(r, 1) == Approx(prediction_score(f, tracks[r], 1.0, AirModel::own).rms).epsilon(1e-5));
+    CHECK(scores.number(r, 2) == Approx(prediction_score(f, tracks[r], 1.0, AirModel::common).rms).epsilon(1e-5));
+    CHECK(scores.number(r, 6) == static_cast<double>(prediction_score(f, tracks[r], 10.0, AirModel::common).pairs));
+    CHECK(scores.cell(r, 7).empty() == (scores.cell(r, 0) == "autopilot"));
   }
   CHECK(run(tool + " " + d + "/nothere.csv --out " + d) == 2);
   CHECK(run(tool + " " + alfa(alfa_dir, kFiles[3]) + " --out " + d + " --mapping nonsense") == 2);
@@ -241,7 +248,7 @@ TEST_CASE("the replay's 3-D triangle is the reference triangle horizontally and 
   }
   // The level Pitot-only triangle differs by TAS (1 - cos(pitch)) along yaw: never better here.
   const WindTrack level = pitot_triangle(f);
-  CHECK(prediction_score(f, level, 10.0).rms >= prediction_score(f, w, 10.0).rms);
+  CHECK(prediction_score(f, level, 10.0, AirModel::common).rms >= prediction_score(f, w, 10.0, AirModel::common).rms);
 }
 
 namespace {
@@ -301,7 +308,7 @@ TEST_CASE("an empty cell is a missing sample, in a used or an unused column", "[
   const FlightLog u = load_alfa(unused.write("unused_blank"));
   for (const auto& w : all_estimators(u)) {
     INFO(w.key);
-    CHECK(prediction_score(u, w, 10.0).rms == prediction_score(clean, w, 10.0).rms);
+    CHECK(prediction_score(u, w, 10.0, AirModel::common).rms == prediction_score(clean, w, 10.0, AirModel::common).rms);
   }
   // The first airspeed cell has no earlier sample (skipped), the last takes the one before it.
   Synthetic used;
@@ -318,8 +325,9 @@ TEST_CASE("an empty cell is a missing sample, in a used or an unused column", "[
   CHECK(f.tas[599] == f.tas[598]);
   CHECK(missing_summary(f).find("- aspd_meas: 2 of 600 samples missing or invalid; rows skipped: 1\n") != std::string::npos);
   // Row 0 drops out of the pairs; the true wind still predicts exactly; every estimator has a value everywhere.
-  CHECK(prediction_score(f, zero_wind(f), 1.0).pairs == prediction_score(clean, zero_wind(clean), 1.0).pairs - 1);
-  CHECK(prediction_score(f, autopilot_wind(f), 10.0).rms < 1e-9);
+  CHECK(prediction_score(f, zero_wind(f), 1.0, AirModel::common).pairs ==
+        prediction_score(clean, zero_wind(clean), 1.0, AirModel::common).pairs - 1);
+  CHECK(prediction_score(f, autopilot_wind(f), 10.0, AirModel::common).rms < 1e-9);
   for (const auto& w : all_estimators(f)) {
     INFO(w.key);
     for (std::size_t i = 0; i < f.size(); ++i) REQUIRE((std::isfinite(w.n[i]) && std::isfinite(w.e[i])));
@@ -342,7 +350,7 @@ TEST_CASE("a nan airspeed is a missing sample, past the age limit its rows are s
   CHECK(f.segments() == 2u);
   CHECK(f.segment[303] == 0);
   CHECK(f.segment[310] == 1);
-  CHECK(prediction_score(f, autopilot_wind(f), 10.0).rms < 1e-9);
+  CHECK(prediction_score(f, autopilot_wind(f), 10.0, AirModel::common).rms < 1e-9);
   for (const auto& w : all_estimators(f)) {
     INFO(w.key);
     for (std::size_t i = 0; i < f.size(); ++i) REQUIRE((std::isfinite(w.n[i]) && std::isfinite(w.e[i])));
@@ -394,8 +402,8 @@ TEST_CASE("the px4 mapping: GNSS velocity from vehicle_gps_position, invalid air
   CHECK(std::isnan(f.gps_vn[0]));
   // At 7.0 s, between the samples of 6.92 s and 7.02 s (yaw 0.192 and 0.202 rad): yaw 0.2 rad.
   CHECK(f.gps_vn[10] == Approx(3.0 + 16.0 * std::cos(0.2)).margin(1e-3));
-  CHECK(prediction_score(f, autopilot_wind(f), 10.0).rms < 0.1);
-  CHECK(prediction_score(f, zero_wind(f), 10.0).rms > 3.0);
+  CHECK(prediction_score(f, autopilot_wind(f), 10.0, AirModel::common).rms < 0.1);
+  CHECK(prediction_score(f, zero_wind(f), 10.0, AirModel::common).rms > 3.0);
 }
 
 TEST_CASE("20 s of rows removed: horizons by time, the gap ends a segment", "[replay]") {
@@ -413,12 +421,12 @@ TEST_CASE("20 s of rows removed: horizons by time, the gap ends a segment", "[re
   // would have paired 350 at H = 30 s, across the gap and 20 s off.
   CHECK(scorable_pairs(f, 10.0) == 400u);
   CHECK(scorable_pairs(f, 30.0) == 200u);
-  CHECK(prediction_score(f, autopilot_wind(f), 30.0).pairs == 200u);
-  CHECK(prediction_score(f, autopilot_wind(f), 30.0).rms < 1e-9);
+  CHECK(prediction_score(f, autopilot_wind(f), 30.0, AirModel::common).pairs == 200u);
+  CHECK(prediction_score(f, autopilot_wind(f), 30.0, AirModel::common).rms < 1e-9);
   const FlightLog joined = load_alfa(s.write("gap"), ReadOptions{kMaxSampleAge, 30.0});
   CHECK(joined.segments() == 1u);
   CHECK(scorable_pairs(joined, 30.0) == 250u);  // also 30-39.8 s with 60-69.8 s
-  CHECK(prediction_score(joined, autopilot_wind(joined), 30.0).rms < 1e-9);
+  CHECK(prediction_score(joined, autopilot_wind(joined), 30.0, AirModel::common).rms < 1e-9);
 }
 
 TEST_CASE("time that does not increase, too few samples and out-of-range horizons are one-line errors", "[replay]") {
@@ -462,4 +470,163 @@ TEST_CASE("ulog2csv files of a real PX4 log are read, with what was missing coun
   CHECK(missing_of(f, "wind_estimate.windspeed_north/windspeed_east").skipped == 0u);
   // Nothing usable to score on the ground: a one-line error, not a table of nan.
   CHECK_THROWS_WITH(check_horizon(f, 1.0), Catch::StartsWith("--horizon 1: 0 scorable pairs"));
+}
+
+namespace {
+// A flight built in memory: 5 Hz, yaw turning 0.1 rad/s, pitch 0.05 rad (air velocity along
+// the body x axis: zero angle of attack and sideslip), true airspeed 16 + 0.5 sin(0.37 t) m/s
+// (a reading that never repeats: the WindEkf takes a constant one for a frozen Pitot) in a
+// constant wind (3, -2) m/s toward; the Pitot reads `pitot` x the true airspeed and the logged
+// yaw is the true heading - `yaw_error`; the autopilot's wind is the true one.
+FlightLog calibration_flight(std::size_t rows, double pitot, double yaw_error) {
+  FlightLog f;
+  f.name = "calibration";
+  f.dt = 0.2;
+  const double pitch = 0.05;
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double t = 0.2 * static_cast<double>(i), yaw = leeway::wrap_pi(0.1 * t), va = 16.0 + 0.5 * std::sin(0.37 * t);
+    f.t.push_back(t);
+    f.tas.push_back(pitot * va);
+    f.roll.push_back(0);
+    f.pitch.push_back(pitch);
+    f.yaw.push_back(leeway::wrap_pi(yaw - yaw_error));
+    f.p.push_back(0);
+    f.q.push_back(0);
+    f.r.push_back(0.1);
+    f.gps_vn.push_back(3.0 + va * std::cos(pitch) * std::cos(yaw));
+    f.gps_ve.push_back(-2.0 + va * std::cos(pitch) * std::sin(yaw));
+    f.vd.push_back(-va * std::sin(pitch));
+    f.alt.push_back(100);
+    f.ap_wind_n.push_back(3);
+    f.ap_wind_e.push_back(-2);
+    f.fault.push_back(0);
+    f.segment.push_back(0);
+  }
+  f.has_airspeed = true;
+  f.has_autopilot_wind = true;
+  return f;
+}
+// The rows from `first` on, of a flight and of a track computed over the whole flight (its
+// values still from the data up to each row).
+template <class T>
+void drop_front(std::vector<T>& v, std::size_t first) {
+  if (!v.empty()) v.erase(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(first));
+}
+FlightLog rows_from(FlightLog f, std::size_t first) {
+  for (auto* v : {&f.t, &f.tas, &f.roll, &f.pitch, &f.yaw, &f.p, &f.q, &f.r, &f.gps_vn, &f.gps_ve, &f.vd, &f.alt,
+                  &f.ap_wind_n, &f.ap_wind_e}) {
+    drop_front(*v, first);
+  }
+  drop_front(f.fault, first);
+  drop_front(f.segment, first);
+  return f;
+}
+WindTrack rows_from(WindTrack w, std::size_t first) {
+  for (auto* v : {&w.n, &w.e, &w.d, &w.tas_factor, &w.heading_bias, &w.airspeed}) drop_front(*v, first);
+  return w;
+}
+// The true wind, without an air-data model.
+WindTrack true_wind(const FlightLog& f) { return {"true", "the true wind", f.ap_wind_n, f.ap_wind_e}; }
+}  // namespace
+
+TEST_CASE("the fair score predicts with each track's own airspeed factor, heading bias or airspeed", "[replay]") {
+  // With the Pitot 10% low the common model misses 10% of the airspeed along the heading: the
+  // true wind scores the RMS of 0.1 TAS cos(pitch); with the factor 1 / 0.9 on the reading the
+  // prediction is exact.
+  const FlightLog low = calibration_flight(600, 0.9, 0.0);
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t j = 50; j < low.size(); ++j, ++n) sum += leeway::square(low.tas[j] / 0.9 * 0.1 * std::cos(0.05));
+  const double missed = std::sqrt(sum / static_cast<double>(n));  // H = 10 s: rows 50 on are predicted
+  REQUIRE(missed == Approx(1.6).margin(0.01));
+  WindTrack scaled = true_wind(low);
+  CHECK(prediction_score(low, scaled, 10.0, AirModel::common).rms == Approx(missed).epsilon(1e-9));
+  CHECK(prediction_score(low, scaled, 10.0, AirModel::own).rms == Approx(missed).epsilon(1e-9));  // no model: identity
+  scaled.tas_factor.assign(low.size(), 1.0 / 0.9);
+  CHECK(prediction_score(low, scaled, 10.0, AirModel::own).rms < 1e-9);
+  CHECK(prediction_score(low, scaled, 10.0, AirModel::common).rms == Approx(missed).epsilon(1e-9));
+  // Its own airspeed instead of the sensor's: the true airspeed at t, along the pitch, misses
+  // the change of airspeed over H; horizontal (level_airspeed) it is taken as it is.
+  WindTrack own = true_wind(low);
+  own.airspeed.resize(low.size());
+  for (std::size_t i = 0; i < low.size(); ++i) own.airspeed[i] = low.tas[i] / 0.9;
+  sum = 0;
+  for (std::size_t i = 0; i + 50 < low.size(); ++i) sum += leeway::square((own.airspeed[i] - own.airspeed[i + 50]) * std::cos(0.05));
+  const double change = std::sqrt(sum / static_cast<double>(low.size() - 50));
+  CHECK(prediction_score(low, own, 10.0, AirModel::own).rms == Approx(change).epsilon(1e-9));
+  own.level_airspeed = true;
+  for (double& a : own.airspeed) a *= std::cos(0.05);
+  CHECK(prediction_score(low, own, 10.0, AirModel::own).rms == Approx(change).epsilon(1e-9));
+  // NaN: the sensor's airspeed with the factor.
+  own.airspeed.assign(low.size(), std::nan(""));
+  own.tas_factor.assign(low.size(), 1.0 / 0.9);
+  CHECK(prediction_score(low, own, 10.0, AirModel::own).rms < 1e-9);
+  // The logged yaw 0.05 rad below the true heading: the bias is true - logged, added to the
+  // logged yaw. The common model is off by the chord 2 V sin(0.025), the opposite bias by 2 V sin(0.05).
+  const FlightLog turned = calibration_flight(600, 1.0, 0.05);
+  WindTrack biased = true_wind(turned);
+  const double chord = prediction_score(turned, biased, 10.0, AirModel::common).rms;
+  CHECK(chord == Approx(missed / 0.1 * 2 * std::sin(0.025)).epsilon(1e-9));
+  biased.heading_bias.assign(turned.size(), 0.05);
+  CHECK(prediction_score(turned, biased, 10.0, AirModel::own).rms < 1e-9);
+  biased.heading_bias.assign(turned.size(), -0.05);
+  CHECK(prediction_score(turned, biased, 10.0, AirModel::own).rms == Approx(missed / 0.1 * 2 * std::sin(0.05)).epsilon(1e-9));
+  // Both scores over the same pairs.
+  CHECK(prediction_score(turned, biased, 10.0, AirModel::own).pairs ==
+        prediction_score(turned, biased, 10.0, AirModel::common).pairs);
+}
+
+TEST_CASE("estimators that identify the Pitot's scale are scored fairly with it", "[replay]") {
+  // 20 minutes of circles with the Pitot reading 10% low, scored over the second 10 minutes.
+  // The WindEkf's k is measured / true airspeed (0.9 here: its factor on the reading 1 / 0.9),
+  // the tracker's true / measured (its factor 1 / 0.9 directly). Once identified, their wind
+  // is the true one and the fair score, predicting with the identified scale, is near zero,
+  // where the common model misses by 10% of the airspeed (1.6 m/s).
+  const FlightLog low = calibration_flight(6000, 0.9, 0.0);
+  const FlightLog late = rows_from(low, 3000);
+  for (const WindTrack& w : {wind_ekf(low), spsa_tracker(low)}) {
+    INFO(w.key);
+    REQUIRE(w.tas_factor.size() == low.size());
+    CHECK(w.tas_factor.back() == Approx(1.0 / 0.9).epsilon(0.005));
+    const WindTrack wl = rows_from(w, 3000);
+    const double fair = prediction_score(late, wl, 10.0, AirModel::own).rms;
+    const double common = prediction_score(late, wl, 10.0, AirModel::common).rms;
+    INFO("fair " << fair << ", common " << common);
+    CHECK(fair < 0.2);
+    CHECK(common > 1.4);
+  }
+  // Estimators without a scale state predict with the reading as it is: both scores equal.
+  for (const WindTrack& w : {px4_ekf2(low), low_pass(low, 10.0), autopilot_wind(low), zero_wind(low)}) {
+    INFO(w.key);
+    CHECK(w.tas_factor.empty());
+    CHECK(prediction_score(low, w, 10.0, AirModel::own).rms == prediction_score(low, w, 10.0, AirModel::common).rms);
+  }
+}
+
+TEST_CASE("the tracker's heading bias is true - logged heading", "[replay]") {
+  // The logged yaw 0.05 rad below the true heading, the Pitot right: the tracker identifies
+  // +0.05 rad; over the second 10 minutes the fair score with it is near zero, where the
+  // common model misses by the chord 2 V sin(0.025) = 0.8 m/s.
+  const FlightLog turned = calibration_flight(6000, 1.0, 0.05);
+  const WindTrack w = spsa_tracker(turned);
+  REQUIRE(w.heading_bias.size() == turned.size());
+  CHECK(w.heading_bias.back() == Approx(0.05).margin(0.005));
+  const FlightLog late = rows_from(turned, 3000);
+  const WindTrack wl = rows_from(w, 3000);
+  const double fair = prediction_score(late, wl, 10.0, AirModel::own).rms;
+  const double common = prediction_score(late, wl, 10.0, AirModel::common).rms;
+  INFO("fair " << fair << ", common " << common);
+  CHECK(fair < 0.2);
+  CHECK(common > 0.7);
+}
+
+TEST_CASE("GNSS-only predicts with its own airspeed, whatever the Pitot reads", "[replay]") {
+  // Its model v_ground = V_a (cos yaw, sin yaw) + w is level and reads no Pitot: its fair score
+  // is the same with the Pitot right or 10% low, its common-model score is not.
+  const FlightLog right = calibration_flight(3000, 1.0, 0.0), low = calibration_flight(3000, 0.9, 0.0);
+  const WindTrack g = gnss_only(right), gl = gnss_only(low);
+  CHECK(g.level_airspeed);
+  CHECK(g.airspeed.back() == Approx(16.0 * std::cos(0.05)).margin(0.5));  // the mean horizontal airspeed
+  CHECK(prediction_score(right, g, 10.0, AirModel::own).rms == prediction_score(low, gl, 10.0, AirModel::own).rms);
+  CHECK(prediction_score(low, gl, 10.0, AirModel::common).rms > prediction_score(right, g, 10.0, AirModel::common).rms + 1.0);
 }
