@@ -232,7 +232,7 @@ ReportTable flights_table(const std::vector<FlightScores>& flights, const std::v
         md += "\n";
         for (const auto& ref : reference_keys()) {
           if (std::none_of(keys.begin(), keys.end(), [&](const auto& k) { return k.first == ref; })) continue;
-          md += lead + "wins vs " + ref + " |";
+          md.append(lead).append("wins vs ").append(ref).append(" |");
           for (const auto& k : keys) {
             if (k.first == ref) {
               md += " |";
@@ -286,7 +286,9 @@ std::vector<FlightInput> flight_files(const std::vector<std::string>& inputs, co
     if (found.empty()) {
       std::string types;
       for (const auto& s : suffixes) types += (types.empty() ? "*" : ", *") + s;
-      out.push_back({in, in + ": no flight file (" + types + ") of the mapping " + mapping + " in the folder"});
+      std::string what = in;
+      what.append(": no flight file (").append(types).append(") of the mapping ").append(mapping).append(" in the folder");
+      out.push_back({in, what});
     }
     for (auto& p : found) out.push_back({std::move(p), ""});
   }

@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 #include <sys/wait.h>
 
@@ -525,6 +526,13 @@ WindTrack rows_from(WindTrack w, std::size_t first) {
   for (auto* v : {&w.n, &w.e, &w.d, &w.tas_factor, &w.heading_bias, &w.airspeed}) drop_front(*v, first);
   return w;
 }
+// The fair and the common-model score at H = 10 s over the second half of a flight.
+std::pair<double, double> second_half_scores(const FlightLog& f, const WindTrack& w) {
+  const std::size_t half = f.size() / 2;
+  const FlightLog late = rows_from(f, half);
+  const WindTrack wl = rows_from(w, half);
+  return {prediction_score(late, wl, 10.0, AirModel::own).rms, prediction_score(late, wl, 10.0, AirModel::common).rms};
+}
 // The true wind, without an air-data model.
 WindTrack true_wind(const FlightLog& f) { return {"true", "the true wind", f.ap_wind_n, f.ap_wind_e}; }
 }  // namespace
@@ -583,14 +591,11 @@ TEST_CASE("estimators that identify the Pitot's scale are scored fairly with it"
   // is the true one and the fair score, predicting with the identified scale, is near zero,
   // where the common model misses by 10% of the airspeed (1.6 m/s).
   const FlightLog low = calibration_flight(6000, 0.9, 0.0);
-  const FlightLog late = rows_from(low, 3000);
   for (const WindTrack& w : {wind_ekf(low), spsa_tracker(low)}) {
     INFO(w.key);
     REQUIRE(w.tas_factor.size() == low.size());
     CHECK(w.tas_factor.back() == Approx(1.0 / 0.9).epsilon(0.005));
-    const WindTrack wl = rows_from(w, 3000);
-    const double fair = prediction_score(late, wl, 10.0, AirModel::own).rms;
-    const double common = prediction_score(late, wl, 10.0, AirModel::common).rms;
+    const auto [fair, common] = second_half_scores(low, w);
     INFO("fair " << fair << ", common " << common);
     CHECK(fair < 0.2);
     CHECK(common > 1.4);
@@ -611,10 +616,7 @@ TEST_CASE("the tracker's heading bias is true - logged heading", "[replay]") {
   const WindTrack w = spsa_tracker(turned);
   REQUIRE(w.heading_bias.size() == turned.size());
   CHECK(w.heading_bias.back() == Approx(0.05).margin(0.005));
-  const FlightLog late = rows_from(turned, 3000);
-  const WindTrack wl = rows_from(w, 3000);
-  const double fair = prediction_score(late, wl, 10.0, AirModel::own).rms;
-  const double common = prediction_score(late, wl, 10.0, AirModel::common).rms;
+  const auto [fair, common] = second_half_scores(turned, w);
   INFO("fair " << fair << ", common " << common);
   CHECK(fair < 0.2);
   CHECK(common > 0.7);
