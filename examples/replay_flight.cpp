@@ -19,6 +19,7 @@
 // per flight, nothing written for it, the others scored; exit code 2 at the end.
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -37,10 +38,15 @@ namespace {
 constexpr const char* kTool = "replay_flight";
 
 // Reads and scores one flight and writes its files; prints its table when `print`. Throws on
-// a flight that cannot be read or scored (before anything of it is written).
+// a flight that cannot be read or scored, or whose name (its output files') is in `names`,
+// before anything of it is written.
 FlightScores replay_one(const std::string& file, const std::string& mapping, const ReadOptions& reading,
-                        const std::vector<double>& horizons, const std::string& out_dir, bool print) {
+                        const std::vector<double>& horizons, const std::string& out_dir, bool print,
+                        std::set<std::string>& names) {
   const FlightLog f = load_flight(file, mapping, reading);
+  if (names.count(f.name) != 0) {
+    throw std::runtime_error(file + ": a flight named " + f.name + " was replayed already (its files would be overwritten)");
+  }
   for (double h : horizons) check_horizon(f, h);  // before any output
   const std::vector<WindTrack> tracks = all_estimators(f);
   FlightScores scores = score_flight(f, tracks, horizons);
@@ -64,6 +70,7 @@ FlightScores replay_one(const std::string& file, const std::string& mapping, con
       if (!w.d.empty()) rows[i].push_back(w.d[i]);
     }
   }
+  names.insert(f.name);
   const std::string base = (std::filesystem::path(out_dir) / f.name).string();
   write_csv(base + "_estimates.csv", header, rows);
   write_svg(base + "_wind.svg", replay_wind_figure(f, tracks));
@@ -108,10 +115,11 @@ int main(int argc, char** argv) {
   const bool several = files.size() > 1 || std::filesystem::is_directory(inputs.front(), ec);
   std::vector<FlightScores> scored;
   std::vector<std::string> failed;
+  std::set<std::string> names;
   for (const auto& in : files) {
     try {
       if (!in.error.empty()) throw std::runtime_error(in.error);
-      scored.push_back(replay_one(in.path, mapping, reading, horizons, out_dir, !several));
+      scored.push_back(replay_one(in.path, mapping, reading, horizons, out_dir, !several, names));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "%s: %s\n", kTool, e.what());
       failed.emplace_back(e.what());

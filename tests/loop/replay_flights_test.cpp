@@ -259,7 +259,7 @@ TEST_CASE("replay_flight: a flight that fails is one line, the others are scored
   const std::string good1 = alfa_dir + "/" + kWithAirspeed[0], good2 = alfa_dir + "/" + kWithAirspeed[3];
   const std::string bad = fresh_dir("bad_input") + "/no_airspeed_column.csv";
   std::ofstream(bad) << "t_s,yaw\n0,1\n0.2,1\n";
-  const Run run = replay(quoted({good1, bad, d + "/nothere.csv", empty, good2}), d);
+  const Run run = replay(quoted({good1, bad, d + "/nothere.csv", empty, good2, good1}), d);
   CHECK(run.code == 2);
   // One line per failed flight, naming it.
   std::vector<std::string> errors;
@@ -267,14 +267,16 @@ TEST_CASE("replay_flight: a flight that fails is one line, the others are scored
   for (std::string line; std::getline(lines, line);) {
     if (line.find("wrote") == std::string::npos) errors.push_back(line);
   }
-  REQUIRE(errors.size() == 3u);
+  REQUIRE(errors.size() == 4u);
   CHECK_THAT(errors[0], Catch::StartsWith("replay_flight: ") && Catch::Contains("no_airspeed_column.csv") &&
                             Catch::Contains("missing column 'aspd_meas'"));
   CHECK_THAT(errors[1], Catch::StartsWith("replay_flight: ") && Catch::Contains("nothere.csv") && Catch::Contains("cannot open"));
   CHECK_THAT(errors[2], Catch::StartsWith("replay_flight: ") && Catch::Contains("empty_folder") &&
                             Catch::Contains("no flight file (*.csv) of the mapping alfa"));
+  // The same flight twice: the second would overwrite the first's files.
+  CHECK_THAT(errors[3], Catch::StartsWith("replay_flight: " + good1 + ": a flight named " + stem(good1) + " was replayed already"));
   // The two good flights are in the table, the failures listed with it.
-  CHECK(run.out.find("2 flights scored: 2 with an airspeed sensor, 0 without; 3 failed\n") == 0u);
+  CHECK(run.out.find("2 flights scored: 2 with an airspeed sensor, 0 without; 4 failed\n") == 0u);
   CHECK(run.out.find("- failed: " + errors[0].substr(15) + "\n") != std::string::npos);
   const CsvTable table = CsvTable::read(d + "/replay_flights.csv");
   std::set<std::string> flights;
