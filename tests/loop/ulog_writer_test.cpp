@@ -408,7 +408,7 @@ TEST_CASE("ulog_writer: end to end, the replay's ULog mapping on a simulated run
   const double s_err = sensors.pitot.scale_error, b_err = sensors.pitot.offset, d_err = sensors.attitude.yaw_bias;
   const WindTrack tri = raw_triangle(f);
   const WindTrack zero = zero_wind(f);
-  WindTrack true_wind{"truth", "the simulation's true wind", {}, {}, {}, {}};
+  WindTrack true_wind{"truth", "the simulation's true wind"};
   std::vector<double> along, right, want_along, want_right;
   std::size_t ap_equal = 0;
   double v_sum = 0;
@@ -467,7 +467,8 @@ TEST_CASE("ulog_writer: end to end, the replay's ULog mapping on a simulated run
   // The scores: with the air data's model common to every estimator, even the true wind
   // predicts the ground velocity only up to that model's bias; zero wind does worse.
   const double bias = std::hypot(mean(want_along), mean(want_right));
-  const Score s_true = prediction_score(f, true_wind, 10), s_zero = prediction_score(f, zero, 10);
+  const Score s_true = prediction_score(f, true_wind, 10, AirModel::common);
+  const Score s_zero = prediction_score(f, zero, 10, AirModel::common);
   INFO("H = 10 s: true wind " << s_true.rms << ", zero wind " << s_zero.rms << ", air-data bias " << bias);
   CHECK(s_true.pairs > 500);
   CHECK(s_true.rms > bias);
