@@ -23,6 +23,9 @@
 #include "csv.hpp"
 #include "flight_log.hpp"
 #include "replay_report.hpp"
+#include "runner.hpp"
+#include "scenario.hpp"
+#include "ulog_writer.hpp"
 #include "svg.hpp"
 #include "wind_replay.hpp"
 
@@ -365,4 +368,33 @@ TEST_CASE("the rows after a fault are shaded exactly", "[replay][flights]") {
     check_shading(slurp(out + "/" + stem(file) + "_wind.svg"), log);
   }
   CHECK(load_alfa(files[0]).fault.back() == 1);
+}
+
+TEST_CASE("replay_flight: a folder of an ALFA CSV and a .ulg, without --mapping, reads each with its own mapping",
+          "[replay][flights][ulog]") {
+  LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
+  const std::string in = fresh_dir("mixed_in"), out = fresh_dir("mixed_out");
+  std::filesystem::copy_file(alfa_dir + "/" + kWithAirspeed[0], in + "/" + kWithAirspeed[0]);
+  // A simulated run written as a PX4 ULog (gentle, 200 s: long enough for H = 10 s).
+  leeway::loop::Scenario sc = leeway::loop::make_scenario("gentle");
+  sc.duration = 200;
+  std::vector<leeway::loop::LogRow> rows;
+  const leeway::loop::RunConfig cfg{"", leeway::GuidanceLaw::npfg, leeway::WindSource::px4_ekf2, 5};
+  (void)leeway::loop::run(sc, cfg, &rows);
+  leeway::loop::write_run_ulog(in + "/sim_gentle.ulg", leeway::loop::UlogRun{&sc, cfg.guidance, cfg.wind, cfg.seed}, rows);
+  std::ofstream(in + "/notes.txt") << "not a flight\n";
+
+  const Run r = replay("'" + in + "'", out);
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("2 flights scored"));
+  CHECK_THAT(r.out, Catch::Contains("sim_gentle"));
+  CHECK_THAT(r.out, Catch::Contains("vehicle_attitude instance 0"));  // the ulog mapping's sources line
+  CHECK(std::filesystem::exists(out + "/sim_gentle_scores.csv"));
+  CHECK(std::filesystem::exists(out + "/" + std::filesystem::path(kWithAirspeed[0]).stem().string() + "_scores.csv"));
+  // With --mapping alfa the same folder gives the CSV only.
+  const std::string out2 = fresh_dir("mixed_out_alfa");
+  const Run a = replay("'" + in + "' --mapping alfa", out2);
+  CHECK(a.code == 0);
+  CHECK_FALSE(std::filesystem::exists(out2 + "/sim_gentle_scores.csv"));
 }
