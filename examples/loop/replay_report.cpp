@@ -64,6 +64,7 @@ const char* estimator_color(const std::string& key) {
       {"px4_ekf2", wind_source_color(WindSource::px4_ekf2)},
       {"px4_wind_estimator", "#AA4499"},
       {"wind_ekf", wind_source_color(WindSource::wind_ekf)},
+      {"wind_ekf_filter_scale", "#DDCC77"},
       {"gnss_only", wind_source_color(WindSource::gnss_only)},
       {"tracker", wind_source_color(WindSource::tracker_engineered)},
   };

@@ -103,7 +103,7 @@ std::string wind_source_label(WindSource w) {
 }
 
 RunConfig table_config(const std::string& scenario, GuidanceLaw guidance, WindSource wind, std::uint64_t seed) {
-  RunConfig c{scenario, guidance, wind, seed, {}};
+  RunConfig c{scenario, guidance, wind, seed, {}, {}};
   if (wind == WindSource::wind_ekf) {
     c.adjust = [](LoopAutopilot::Params& p) { p.wind_ekf = WindEkf<double>::Params::px4_v114(); };
   }
@@ -198,6 +198,7 @@ RunResult run(const Scenario& sc, const RunConfig& cfg, std::vector<LogRow>* log
     }
     r.time = static_cast<double>(k + 1) * ap_dt;
     if (st != Status::ok) continue;
+    if (cfg.observe) cfg.observe(ap, plant);
 
     // Scores on the state after the step.
     const auto& t2 = plant.truth();

@@ -31,6 +31,9 @@ struct RunConfig {
   /// Optional change to the autopilot's parameters after the scenario has set them (studies,
   /// tests); empty for the benchmark, which flies every configuration with the same gains.
   std::function<void(LoopAutopilot::Params&)> adjust{};
+  /// Optional look at the autopilot and the plant after each accepted autopilot step (studies,
+  /// tests: estimator states against the truth); empty for the benchmark.
+  std::function<void(const LoopAutopilot&, const SimPlant&)> observe{};
 };
 
 /// Statistics of one error signal.

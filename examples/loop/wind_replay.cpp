@@ -127,7 +127,14 @@ WindTrack wind_ekf_track(const FlightLog& f, WindTrack w, const WindEkf<double>:
 }  // namespace
 
 WindTrack wind_ekf(const FlightLog& f) {
-  return wind_ekf_track(f, {"wind_ekf", "leeway WindEkf (leeway's defaults)"}, WindEkf<double>::Params{});
+  return wind_ekf_track(f, {"wind_ekf", "leeway WindEkf (leeway's defaults: scale learned in turns)"},
+                        WindEkf<double>::Params{});
+}
+
+WindTrack wind_ekf_scale_in_filter(const FlightLog& f) {
+  WindEkf<double>::Params p;
+  p.learn_scale_in_turns = false;
+  return wind_ekf_track(f, {"wind_ekf_filter_scale", "leeway WindEkf, scale a filter state (leeway's other defaults)"}, p);
 }
 
 WindTrack px4_wind_estimator(const FlightLog& f) {
@@ -231,6 +238,7 @@ std::vector<WindTrack> all_estimators(const FlightLog& f) {
     out.push_back(px4_ekf2(f));
     out.push_back(px4_wind_estimator(f));
     out.push_back(wind_ekf(f));
+    out.push_back(wind_ekf_scale_in_filter(f));
   }
   out.push_back(gnss_only(f));
   out.push_back(spsa_tracker(f));

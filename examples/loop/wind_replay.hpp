@@ -75,6 +75,9 @@ WindTrack autopilot_wind(const FlightLog& f);
 WindTrack zero_wind(const FlightLog& f);
 /// leeway's WindEkf with leeway's own defaults (airspeed + synthetic sideslip at every sample).
 WindTrack wind_ekf(const FlightLog& f);
+/// The same WindEkf with its scale a filter state updated by every airspeed fusion
+/// (learn_scale_in_turns = false, PX4's way): the ablation of learning the scale in turns.
+WindTrack wind_ekf_scale_in_filter(const FlightLog& f);
 /// The PX4 airspeed selector's estimator as v1.14 ships it: the WindEkf with
 /// WindEkf::Params::px4_v114() (PX4's defaults, process noise once per second).
 WindTrack px4_wind_estimator(const FlightLog& f);

@@ -9,5 +9,6 @@
 #include "leeway/wind/ekf2_wind.hpp"
 #include "leeway/wind/gnss_wind_estimator.hpp"
 #include "leeway/wind/spsa_wind_tracker.hpp"
+#include "leeway/wind/turn_scale.hpp"
 #include "leeway/wind/wind_ekf.hpp"
 #include "leeway/wind/wind_triangle.hpp"

@@ -168,7 +168,7 @@ TEST_CASE("replay_flight over the four ALFA flights with airspeed: the per-fligh
     for (std::size_t r = 0; r < single[0].rows(); ++r) v.push_back(single[0].cell(r, 0));
     return v;
   }();
-  REQUIRE(keys.size() == 11u);
+  REQUIRE(keys.size() == 12u);
   std::size_t expected_rows = 0;
   for (const char* score : {"fair", "common"}) {
     for (const char* h : {"1", "10"}) {
@@ -300,7 +300,7 @@ TEST_CASE("every estimator keeps its colour whatever the files, their order and 
   // One colour per key, never two keys on one colour.
   std::set<std::string> colors;
   for (const char* key : {"autopilot", "zero", "triangle", "triangle_2d", "lowpass10", "lowpass30", "px4_ekf2",
-                          "px4_wind_estimator", "wind_ekf", "gnss_only", "tracker"}) {
+                          "px4_wind_estimator", "wind_ekf", "wind_ekf_filter_scale", "gnss_only", "tracker"}) {
     CHECK(colors.insert(estimator_color(key)).second);
   }
   CHECK_THROWS_WITH(estimator_color("windekf"), Catch::Contains("windekf"));
@@ -333,7 +333,7 @@ TEST_CASE("every estimator keeps its colour whatever the files, their order and 
       CHECK(polyline_colors(svg) == used);
     }
   }
-  CHECK(seen.size() == 8u);  // autopilot, two low-passes, both PX4 models, WindEkf, GNSS-only, tracker
+  CHECK(seen.size() == 9u);  // autopilot, two low-passes, both PX4 models, both WindEkf forms, GNSS-only, tracker
 }
 
 TEST_CASE("the rows after a fault are shaded exactly", "[replay][flights]") {

@@ -89,24 +89,32 @@ TEST_CASE("the score reproduces the reference figures of the four ALFA flights w
   CHECK(prediction_score(short_flight, zero_wind(short_flight), 10.0, AirModel::common).pairs == 100u);
 }
 
-TEST_CASE("the WindEkf beats the autopilot and both low-passes at H = 10 s", "[replay]") {
+TEST_CASE("the WindEkf with its scale in the filter beats the autopilot and both low-passes at H = 10 s; "
+          "learned in turns it beats the autopilot",
+          "[replay]") {
   LEEWAY_REQUIRE_DATA_SET(alfa_dir, "alfa");
-  // leeway's WindEkf with leeway's own defaults, no per-file tuning. Measured at H = 10 s on the three
-  // files long enough to judge (15-53-31_1, 16-29-45, 16-39-00_3): 2.00, 1.76, 2.45 m/s against
-  // the best reference 2.07, 1.80, 2.83 (the 10 s / 30 s low-passes and the autopilot). The
-  // test asserts the figure to 0.02 m/s (the code is deterministic; the margin covers compiler
-  // and sanitizer builds) and that it beats every reference on the file.
+  // leeway's WindEkf, no per-file tuning, on the three files long enough to judge (15-53-31_1,
+  // 16-29-45, 16-39-00_3), common model, H = 10 s. With the scale a filter state: 2.00, 1.76,
+  // 2.45 m/s against the best reference 2.07, 1.80, 2.83 (the 10 s / 30 s low-passes and the
+  // autopilot): it beats every reference on every file. With the scale learned in turns (the
+  // default): 1.98, 1.92, 2.76; it beats the autopilot's own wind (2.83, 2.13, 2.97) on every
+  // file and the low-passes on one (docs/replay.md). The figures to 0.02 m/s (the code is
+  // deterministic; the margin covers compiler and sanitizer builds).
   const int files[3] = {0, 2, 3};
-  const double measured[3] = {2.00, 1.76, 2.45};
+  const double measured_filter[3] = {2.00, 1.76, 2.45};
+  const double measured_turns[3] = {1.98, 1.92, 2.76};
   for (int i = 0; i < 3; ++i) {
     const FlightLog f = load_alfa(alfa(alfa_dir, kFiles[files[i]]));
-    const double ekf = prediction_score(f, wind_ekf(f), 10.0, AirModel::common).rms;
-    INFO(kFiles[files[i]] << ": WindEkf " << ekf);
-    CHECK(ekf == Approx(measured[i]).margin(0.02));
+    const double in_filter = prediction_score(f, wind_ekf_scale_in_filter(f), 10.0, AirModel::common).rms;
+    const double in_turns = prediction_score(f, wind_ekf(f), 10.0, AirModel::common).rms;
+    INFO(kFiles[files[i]] << ": WindEkf, scale in the filter " << in_filter << ", learned in turns " << in_turns);
+    CHECK(in_filter == Approx(measured_filter[i]).margin(0.02));
+    CHECK(in_turns == Approx(measured_turns[i]).margin(0.02));
     for (const WindTrack& ref : {autopilot_wind(f), low_pass(f, 10.0), low_pass(f, 30.0)}) {
       INFO(ref.key);
-      CHECK(ekf < prediction_score(f, ref, 10.0, AirModel::common).rms);
+      CHECK(in_filter < prediction_score(f, ref, 10.0, AirModel::common).rms);
     }
+    CHECK(in_turns < prediction_score(f, autopilot_wind(f), 10.0, AirModel::common).rms);
   }
 }
 

@@ -124,39 +124,51 @@ TEMPLATE_TEST_CASE("WindEkf: the initial covariance is the triangle's J Sigma J^
   }
 }
 
-TEMPLATE_TEST_CASE("WindEkf: 5% scale error converges to 1% and 0.5 m/s by 30 s", "[wind][wind_ekf]", float, double) {
+TEMPLATE_TEST_CASE("WindEkf: 5% scale error converges to 1% and 0.5 m/s, learned in the filter by 30 s, in turns by 40 s",
+                   "[wind][wind_ekf]", float, double) {
   using S = TestType;
-  // The Pitot reads 5% high (k = 1.05) in a (3, -4) m/s wind.
+  // The Pitot reads 5% high (k = 1.05) in a (3, -4) m/s wind. The scale as a filter state
+  // (PX4's way) is learned from every reading; learned in turns (the default) it gets one
+  // measurement per half orbit whose variance allows for an error correlated over the
+  // correlation time (turn_scale.hpp), so in this calm loiter it takes two half orbits more.
   const S k_true = S(1.05f);
   const Vector2<S> wind(S(3), S(-4));
-  double worst_k = 0.0, worst_w = 0.0;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    Pcg32 g(static_cast<std::uint64_t>(seed));
-    Loiter<S> l;
-    l.heading0 = uniform(g, -pi<S>, pi<S>);
-    WindEkf<S> f;
-    Status ts = Status::ok, bs = Status::ok;
-    int rejected = 0;
-    for (int i = 0; i <= 300; ++i) {
-      const S t = S(i) * S(kDt);
-      const S z = k_true * l.airspeed + normal(g, S(0), S(0.3f));
-      if (i < 3) {
-        REQUIRE_NO_ALLOCATION({ cycle(f, l, t, wind, z, ts, bs); });
-      } else {
-        cycle(f, l, t, wind, z, ts, bs);
+  for (const bool in_turns : {false, true}) {
+    const int steps = in_turns ? 400 : 300;
+    double worst_k = 0.0, worst_w = 0.0;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      Pcg32 g(static_cast<std::uint64_t>(seed));
+      Loiter<S> l;
+      l.heading0 = uniform(g, -pi<S>, pi<S>);
+      typename WindEkf<S>::Params prm;
+      prm.learn_scale_in_turns = in_turns;
+      WindEkf<S> f;
+      REQUIRE(f.set_params(prm) == Status::ok);
+      Status ts = Status::ok, bs = Status::ok;
+      int rejected = 0;
+      for (int i = 0; i <= steps; ++i) {
+        const S t = S(i) * S(kDt);
+        const S z = k_true * l.airspeed + normal(g, S(0), S(0.3f));
+        if (i < 3) {
+          REQUIRE_NO_ALLOCATION({ cycle(f, l, t, wind, z, ts, bs); });
+        } else {
+          cycle(f, l, t, wind, z, ts, bs);
+        }
+        if (ts != Status::ok) ++rejected;
       }
-      if (ts != Status::ok) ++rejected;
+      const double ek = std::abs(static_cast<double>(f.scale() - k_true));
+      const double ew = static_cast<double>((f.wind() - wind).norm());
+      worst_k = std::max(worst_k, ek);
+      worst_w = std::max(worst_w, ew);
+      INFO((in_turns ? "in turns" : "in the filter") << ", seed " << seed << ": scale error " << ek << ", wind error "
+                                                      << ew << ", rejected " << rejected);
+      CHECK(ek < 0.01);
+      CHECK(ew < 0.5);
+      CHECK(rejected == 0);
     }
-    const double ek = std::abs(static_cast<double>(f.scale() - k_true));
-    const double ew = static_cast<double>((f.wind() - wind).norm());
-    worst_k = std::max(worst_k, ek);
-    worst_w = std::max(worst_w, ew);
-    INFO("seed " << seed << ": scale error " << ek << ", wind error " << ew << ", rejected " << rejected);
-    CHECK(ek < 0.01);
-    CHECK(ew < 0.5);
-    CHECK(rejected == 0);
+    WARN("5% scale error, 10 seeds at " << steps / 10 << " s, scale " << (in_turns ? "learned in turns" : "in the filter")
+                                        << ": worst scale error " << worst_k << ", worst wind error " << worst_w << " m/s");
   }
-  WARN("5% scale error, 10 seeds at 30 s: worst scale error " << worst_k << ", worst wind error " << worst_w << " m/s");
 }
 
 TEMPLATE_TEST_CASE("WindEkf: a wind turning 90 deg over 60 s is tracked within 1 m/s after the turn",

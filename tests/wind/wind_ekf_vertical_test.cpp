@@ -125,43 +125,52 @@ TEMPLATE_TEST_CASE("WindEkf with vertical wind: the known answer: alpha 0.05 rad
   CHECK(static_cast<double>(f.wind()(1)) == Approx(0.0).margin(1e-3));
 }
 
-TEMPLATE_TEST_CASE("WindEkf with vertical wind: loiter with a vane and a 5% Pitot error converges by 30 s",
+TEMPLATE_TEST_CASE("WindEkf with vertical wind: loiter with a vane and a 5% Pitot error converges (30 s, in turns 40 s)",
                    "[wind][wind_ekf]", float, double) {
   using S = TestType;
   const S k_true = S(1.05f);
-  double worst_d = 0.0, worst_h = 0.0, worst_k = 0.0;
-  for (int seed = 1; seed <= kSeeds; ++seed) {
-    Pcg32 g(static_cast<std::uint64_t>(seed));
-    Flight<S> fl;
-    fl.heading0 = uniform(g, -pi<S>, pi<S>);
-    WindEkf<S, true> f;
-    int rejected = 0;
-    for (int i = 0; i <= 300; ++i) {
-      Status st = Status::ok;
-      if (i < 3) {
-        REQUIRE_NO_ALLOCATION({ st = cycle(f, fl, S(i) * S(0.1f), k_true, g, true); });
-      } else {
-        st = cycle(f, fl, S(i) * S(0.1f), k_true, g, true);
+  // The scale as a filter state by 30 s, learned in turns (the default) by 40 s: as the
+  // 3-state filter (wind_ekf_test.cpp).
+  for (const bool in_turns : {false, true}) {
+    const int steps = in_turns ? 400 : 300;
+    double worst_d = 0.0, worst_h = 0.0, worst_k = 0.0;
+    for (int seed = 1; seed <= kSeeds; ++seed) {
+      Pcg32 g(static_cast<std::uint64_t>(seed));
+      Flight<S> fl;
+      fl.heading0 = uniform(g, -pi<S>, pi<S>);
+      typename WindEkf<S, true>::Params prm;
+      prm.learn_scale_in_turns = in_turns;
+      WindEkf<S, true> f;
+      REQUIRE(f.set_params(prm) == Status::ok);
+      int rejected = 0;
+      for (int i = 0; i <= steps; ++i) {
+        Status st = Status::ok;
+        if (i < 3) {
+          REQUIRE_NO_ALLOCATION({ st = cycle(f, fl, S(i) * S(0.1f), k_true, g, true); });
+        } else {
+          st = cycle(f, fl, S(i) * S(0.1f), k_true, g, true);
+        }
+        if (i > 0 && st != Status::ok) ++rejected;
       }
-      if (i > 0 && st != Status::ok) ++rejected;
+      const double ed = std::abs(static_cast<double>(f.vertical_wind() - fl.wind(2)));
+      const double eh = static_cast<double>((f.wind() - fl.wind.template head<2>()).norm());
+      const double ek = std::abs(static_cast<double>(f.scale() - k_true));
+      worst_d = std::max(worst_d, ed);
+      worst_h = std::max(worst_h, eh);
+      worst_k = std::max(worst_k, ek);
+      INFO((in_turns ? "in turns" : "in the filter") << ", seed " << seed << ": vertical " << ed << ", horizontal "
+                                                      << eh << ", scale " << ek);
+      // The 3-state filter's bounds (scale 1%, wind 0.5 m/s) hold with the fourth state; the
+      // vertical wind within 0.2 m/s: the vane's 0.01 rad at 18 m/s is 0.18 m/s per reading,
+      // averaged over 300 readings.
+      CHECK(ed < 0.2);
+      CHECK(eh < 0.5);
+      CHECK(ek < 0.01);
+      CHECK(rejected == 0);
     }
-    const double ed = std::abs(static_cast<double>(f.vertical_wind() - fl.wind(2)));
-    const double eh = static_cast<double>((f.wind() - fl.wind.template head<2>()).norm());
-    const double ek = std::abs(static_cast<double>(f.scale() - k_true));
-    worst_d = std::max(worst_d, ed);
-    worst_h = std::max(worst_h, eh);
-    worst_k = std::max(worst_k, ek);
-    INFO("seed " << seed << ": vertical " << ed << ", horizontal " << eh << ", scale " << ek);
-    // The 3-state filter's bounds (scale 1%, wind 0.5 m/s by 30 s) hold with the
-    // fourth state; the vertical wind within 0.2 m/s: the vane's 0.01 rad at 18 m/s is 0.18 m/s
-    // per reading, averaged over 300 readings.
-    CHECK(ed < 0.2);
-    CHECK(eh < 0.5);
-    CHECK(ek < 0.01);
-    CHECK(rejected == 0);
+    WARN("vertical wind, 10 seeds at " << steps / 10 << " s: worst errors vertical " << worst_d << " m/s, horizontal "
+                                       << worst_h << " m/s, scale " << worst_k);
   }
-  WARN("vertical wind, 10 seeds at 30 s: worst errors vertical " << worst_d << " m/s, horizontal " << worst_h
-                                                                  << " m/s, scale " << worst_k);
 }
 
 TEMPLATE_TEST_CASE("WindEkf with vertical wind: without an angle of attack on a level line w_d is not observable",

@@ -393,6 +393,11 @@ class Autopilot {
   /// The active segment.
   const SurveySegment<Scalar>& segment() const noexcept { return plan_.segments[segment_]; }
   const PositionFilter<Scalar>& position_filter() const noexcept { return position_; }
+  /// The air-data WindEkf (wind_ekf and tracker_warm; compiled in with either).
+  template <bool Present = Features::wind_ekf, std::enable_if_t<Present, int> = 0>
+  const WindEkf<Scalar>& wind_ekf() const noexcept {
+    return wind_ekf_;
+  }
   /// What the estimators said in the last accepted step (allocation-free, a plain struct).
   const Diagnostics& diagnostics() const noexcept { return diag_; }
 

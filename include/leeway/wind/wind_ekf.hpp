@@ -23,6 +23,7 @@
 #include "leeway/core/status.hpp"
 #include "leeway/filter/ekf.hpp"
 #include "leeway/filter/models.hpp"
+#include "leeway/wind/turn_scale.hpp"
 #include "leeway/wind/wind_triangle.hpp"
 
 namespace leeway {
@@ -81,6 +82,8 @@ struct AirspeedModel {
   static constexpr int size = 1;
   Vector3<Scalar> ground_velocity = Vector3<Scalar>::Zero();  ///< NED [m/s]
   Scalar variance{Scalar(1.96f)};                             ///< R [m^2/s^2]
+  /// 1: dz/dk = |v_ground - w|; 0: the scale held (dz/dk taken as 0, its uncertainty belongs in R).
+  Scalar scale_jacobian{1};
 
   Vector<Scalar, 1> measure(const Vector<Scalar, N>& x, Eigen::Matrix<Scalar, 1, N>& h) const noexcept {
     const Vector3<Scalar> rel = detail::relative_air(ground_velocity, x);
@@ -88,7 +91,7 @@ struct AirspeedModel {
     const Scalar kn = x(2) / n;
     h(0, 0) = -kn * rel(0);
     h(0, 1) = -kn * rel(1);
-    h(0, 2) = n;
+    h(0, 2) = n * scale_jacobian;
     if constexpr (N == 4) h(0, 3) = -kn * rel(2);
     return Vector<Scalar, 1>(x(2) * n);
   }
@@ -142,7 +145,14 @@ class WindEkf {
     /// prediction and update (leeway); true: only the diagonal is clipped, after each fusion
     /// and never at initialization (PX4 v1.14).
     bool clip_diagonal{false};
-    /// Plausible scale range, re-initialized outside (chosen; PX4 has none: -inf, +inf).
+    /// true: the scale is held in the filter (its uncertainty added to the airspeed noise,
+    /// never changed by a fusion) and learned one turn at a time by a TurnScaleEstimator from
+    /// the readings the filter accepted (leeway: turn_scale.hpp says why); false: the scale is
+    /// a filter state, updated by every airspeed fusion (PX4 v1.14).
+    bool learn_scale_in_turns{true};
+    typename TurnScaleEstimator<Scalar>::Params turns{};  ///< the turn learner's settings
+    /// Plausible range of the scale learned in turns, re-initialized to 1 outside (chosen);
+    /// learned in the filter (PX4 v1.14's way) the scale has no range, as PX4's.
     Scalar scale_min{Scalar(0.5f)};
     Scalar scale_max{Scalar(2)};
     /// k sd 0.1 at initialization (chosen; PX4 v1.14 never writes it: 0).
@@ -192,6 +202,7 @@ class WindEkf {
       p.scale_min = -inf;
       p.scale_max = inf;
       p.initial_scale_variance = Scalar(0);
+      p.learn_scale_in_turns = false;
       p.initial_velocity_variance = Scalar(0.25f);
       p.initial_heading_variance = Scalar(0.0342694542f);  // (15 deg)^2 / 2
       p.predict_interval = Scalar(1);
@@ -212,7 +223,7 @@ class WindEkf {
       // The scale range may be unbounded (-inf, +inf), fault_after and frozen_after infinite.
       const bool order = scale_min < Scalar(1) && Scalar(1) < scale_max &&
                          Scalar(0) <= airspeed_min && airspeed_min < airspeed_max;
-      return pos && order &&
+      return pos && order && turns.valid() &&
              all_finite(wind_noise_density, scale_noise_density, airspeed_variance, sideslip_variance, airspeed_gate,
                         sideslip_gate, wind_variance_max, scale_variance_max, initial_scale_variance,
                         initial_velocity_variance, initial_heading_variance, airspeed_max, dt_max, predict_interval,
@@ -234,7 +245,7 @@ class WindEkf {
     caps.template head<3>() = Vector3<Scalar>(p.wind_variance_max, p.wind_variance_max, p.scale_variance_max);
     if constexpr (VerticalWind) caps(3) = p.vertical_variance_max;
     if (!p.clip_diagonal) ep.bounds.variance_max = caps;
-    if (ekf_.set_params(ep) != Status::ok) return Status::invalid_params;
+    if (ekf_.set_params(ep) != Status::ok || turns_.set_params(p.turns) != Status::ok) return Status::invalid_params;
     caps_.setConstant(std::numeric_limits<Scalar>::infinity());
     if (p.clip_diagonal) caps_ = caps;
     // 1e-4 of the interval absorbs the rounding of a sum of steps (ten 0.1 s are not 1 s).
@@ -243,6 +254,7 @@ class WindEkf {
     process_.density.template head<3>() = Vector3<Scalar>(p.wind_noise_density, p.wind_noise_density, p.scale_noise_density);
     if constexpr (VerticalWind) process_.density(3) = p.vertical_noise_density;
     airspeed_.variance = p.airspeed_variance;
+    airspeed_.scale_jacobian = p.learn_scale_in_turns ? Scalar(0) : Scalar(1);
     sideslip_.variance = p.sideslip_variance;
     if constexpr (VerticalWind) aoa_.variance = p.aoa_variance;
     return Status::ok;
@@ -327,10 +339,17 @@ class WindEkf {
       airspeed_fault_ = false;
       last_accept_ = time_;
     }
+    if (params_.learn_scale_in_turns) {
+      // The held scale's uncertainty as airspeed noise: k is not changed by the fusion.
+      airspeed_.variance = params_.airspeed_variance +
+                           detail::relative_air(ground_velocity, ekf_.state()).squaredNorm() * ekf_.covariance()(2, 2);
+    }
     const Status st = ekf_.update(airspeed_, true_airspeed, gate);
     if (st == Status::ok) {
       last_accept_ = time_;
-      return clamp_scale();
+      if (params_.learn_scale_in_turns) return learn_scale(ground_velocity, true_airspeed);
+      ekf_.clip(caps_);
+      return Status::ok;
     }
     if (st != Status::rejected_gated || time_ - last_accept_ < params_.fault_after) return st;
     airspeed_fault_ = true;
@@ -433,38 +452,43 @@ class WindEkf {
     const Scalar forward = model.body_to_ned.col(0).dot(detail::relative_air(ground_velocity, ekf_.state()));
     if (!(forward > std::max(params_.airspeed_min, Scalar(1)))) return Status::not_observable;
     const Status st = ekf_.update(model, z, Gate<Scalar>::sigma(gate_sigmas));
-    return st == Status::ok ? clamp_scale() : st;
+    if (st == Status::ok) ekf_.clip(caps_);
+    return st;
   }
 
-  /// After each fusion: clips the diagonal to caps_ (clip_diagonal; +inf otherwise), then
-  /// re-initializes the scale (keeping the wind) when it leaves [scale_min, scale_max].
-  Status clamp_scale() noexcept {
-    ekf_.clip(caps_);
-    const Scalar k = ekf_.state()(2);
-    if (k >= params_.scale_min && k <= params_.scale_max) return Status::ok;
-    Covariance p = ekf_.covariance();
-    p.row(2).setZero();
-    p.col(2).setZero();
-    p(2, 2) = params_.initial_scale_variance;
-    // A near-singular wind block (a tiny airspeed variance) can round to a correlation a hair
-    // above 1, which init() refuses: the update would stay applied under a rejection (found by
-    // fuzz_wind_ekf). Held to the Cauchy-Schwarz bound, the re-initialization always succeeds.
-    for (int i = 0; i < size; ++i) {
-      for (int j = 0; j < i; ++j) {
-        const Scalar bound = std::sqrt(p(i, i) * p(j, j));
-        p(i, j) = p(j, i) = clamp(p(i, j), -bound, bound);
+  /// After an accepted airspeed with the scale held: the turn learner's reading; when it closes
+  /// a window, the scale change is fused as one measurement of k (variance from the learner),
+  /// re-initialized to 1 when the result leaves [scale_min, scale_max]. The scale is
+  /// uncorrelated with the wind while held (no fusion touches its row), so only its own
+  /// entries change.
+  Status learn_scale(const Vector3<Scalar>& ground_velocity, Scalar true_airspeed) noexcept {
+    Scalar dk{0}, var{0};
+    const State& x = ekf_.state();
+    if (turns_.add(ground_velocity, true_airspeed, time_, x.template head<2>(), x(2), dk, var) == Status::ok) {
+      const Scalar pk = ekf_.covariance()(2, 2);
+      const Scalar gain = pk / (pk + var);
+      Scalar k = x(2) + gain * dk;
+      var = pk * (Scalar(1) - gain);
+      if (!(k >= params_.scale_min && k <= params_.scale_max)) {
+        k = Scalar(1);
+        var = params_.initial_scale_variance;
+        ++reinit_count_;
       }
+      ekf_.set_scale(k, var);
     }
-    State x = ekf_.state();
-    x(2) = Scalar(1);
-    ++reinit_count_;
-    return ekf_.init(x, p);
+    ekf_.clip(caps_);
+    return Status::ok;
   }
 
   /// The filter, with PX4's diagonal-only clip of the variances.
   struct Core : Ekf<Scalar, size> {
     void clip(const State& caps) noexcept {
       for (int i = 0; i < size; ++i) this->p_(i, i) = std::min(this->p_(i, i), caps(i));
+    }
+    /// The held scale and its variance (its row and column are zero while it is held).
+    void set_scale(Scalar k, Scalar variance) noexcept {
+      this->x_(2) = k;
+      this->p_(2, 2) = variance;
     }
   };
   /// The random walk of process_ over `span` instead of dt (predict_interval).
@@ -482,6 +506,7 @@ class WindEkf {
   RandomWalk<Scalar, size> process_{};
   AirspeedModel<Scalar, size> airspeed_{};
   SideslipModel<Scalar, size> sideslip_{};
+  TurnScaleEstimator<Scalar> turns_{};
   struct NoModel {};
   std::conditional_t<VerticalWind, AngleOfAttackModel<Scalar>, NoModel> aoa_{};
   State caps_ = State::Zero();  ///< diagonal caps after a fusion (clip_diagonal; +inf otherwise)
