@@ -274,8 +274,14 @@ class FilterCore {
   /// fuse_scalar up to its gate: b = P h^T, s = h b + r, 1 / s, NIS = y^2 / s and the gate's
   /// threshold. invalid_params for a gate that fails Gate::valid() (it would silently gate with
   /// a threshold nobody chose); numerically_singular for s not positive and finite (NIS NaN);
-  /// rejected_gated; ok.
-  EIGEN_ALWAYS_INLINE Status scalar_innovation(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r,
+  /// rejected_gated; ok. Inlined when optimizing for speed; one shared copy for fuse_scalar and
+  /// test_scalar (a fault monitor's gate test) when optimizing for size (-Os).
+#if defined(__OPTIMIZE_SIZE__)
+  EIGEN_DONT_INLINE
+#else
+  EIGEN_ALWAYS_INLINE
+#endif
+  Status scalar_innovation(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r,
                                                const Gate<Scalar>& gate, StateVector& b, Scalar& s, Scalar& s_inv,
                                                Scalar& nis, Scalar& threshold) const noexcept {
     threshold = gate.checked_threshold(1);
