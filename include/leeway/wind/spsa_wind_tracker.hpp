@@ -363,20 +363,20 @@ class SpsaWindTracker {
     optimizer_started_ = true;
   }
 
+  // The mode (with or without airspeed) is fixed while the window holds samples: a new mode
+  // empties the window and restarts the optimizer from the mode's prior centre.
+  void switch_mode(bool airspeed) noexcept {
+    count_ = head_ = 0;
+    mode_airspeed_ = airspeed;
+    x_(2) = memory_(0) = airspeed ? Scalar(1) : params_.engineered.nominal_airspeed;
+    optimizer_started_ = false;
+  }
+
   Status step_engineered(const Readings& in, Scalar dt, Output& out) noexcept {
     const EngineeredParams& e = params_.engineered;
     const bool have_airspeed = !pitot_fault_ && in.airspeed_valid && in.airspeed > params_.min_airspeed;
-    if (count_ == 0 && have_airspeed != mode_airspeed_) {
-      mode_airspeed_ = have_airspeed;  // the mode is fixed while the window holds samples
-      x_(2) = memory_(0) = have_airspeed ? Scalar(1) : e.nominal_airspeed;
-      optimizer_started_ = false;
-    } else if (have_airspeed != mode_airspeed_) {
-      // The airspeed sensor appeared or failed: the window's samples are of the other kind.
-      count_ = head_ = 0;
-      mode_airspeed_ = have_airspeed;
-      x_(2) = memory_(0) = have_airspeed ? Scalar(1) : e.nominal_airspeed;
-      optimizer_started_ = false;
-    }
+    // The airspeed sensor appeared or failed: the window's samples are of the other kind.
+    if (have_airspeed != mode_airspeed_) switch_mode(have_airspeed);
     since_sample_ += dt;
     const bool can_sample = in.gnss_valid && in.gnss_fresh && in.attitude_valid;
     if (can_sample && since_sample_ >= e.sample_period) {
@@ -417,10 +417,7 @@ class SpsaWindTracker {
       if (mode_airspeed_ && std::abs(x_(2) - Scalar(1)) > e.pitot_fault_scale) {
         // The Pitot cannot be this far off a healthy scale: stop using it.
         pitot_fault_ = true;
-        count_ = head_ = 0;
-        mode_airspeed_ = false;
-        x_(2) = memory_(0) = e.nominal_airspeed;
-        optimizer_started_ = false;
+        switch_mode(false);
         result = Status::sensor_fault;
       }
     }
