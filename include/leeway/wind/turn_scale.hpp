@@ -136,7 +136,9 @@ class TurnScaleEstimator {
     /// least squares.
     void restart() noexcept {
       this->x_.setZero();
-      this->p_ = Vector3<Scalar>(Scalar(1e4f), Scalar(1e6f), Scalar(1e6f)).asDiagonal();
+      this->p_.setZero();  // element by element: smaller than a diagonal matrix temporary
+      this->p_(0, 0) = Scalar(1e4f);
+      this->p_(1, 1) = this->p_(2, 2) = Scalar(1e6f);
       this->initialized_ = true;
     }
     Status fuse(Scalar y, const Eigen::Matrix<Scalar, 1, 3>& h) noexcept {
