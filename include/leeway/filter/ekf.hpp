@@ -114,11 +114,16 @@ class Ekf : public detail::FilterCore<Scalar, Nx> {
 
  private:
   /// Residual y = z - h(x), Jacobian H and noise R of a measurement at the current state:
-  /// not_initialized, rejected_non_finite (z, h(x), H or R), or ok.
+  /// not_initialized, rejected_non_finite (z, h(x), H or R), or ok. Always inlined when
+  /// optimizing for speed; under -Os the compiler's choice, which keeps one copy for a model
+  /// that both update() and test_gate() see (the WindEkf's airspeed: 108 B less Cortex-M4F text
+  /// than two inlined copies) and inlines a model used once.
   template <class M>
-  EIGEN_ALWAYS_INLINE Status linearize(const M& model, const Vector<Scalar, M::size>& z, Vector<Scalar, M::size>& y,
-                                       Eigen::Matrix<Scalar, M::size, Nx>& h,
-                                       Eigen::Matrix<Scalar, M::size, M::size>& r) const noexcept {
+#if !defined(__OPTIMIZE_SIZE__)
+  EIGEN_ALWAYS_INLINE
+#endif
+  Status linearize(const M& model, const Vector<Scalar, M::size>& z, Vector<Scalar, M::size>& y,
+                   Eigen::Matrix<Scalar, M::size, Nx>& h, Eigen::Matrix<Scalar, M::size, M::size>& r) const noexcept {
     if (!this->initialized_) return Status::not_initialized;
     if (!detail::finite_fast(z)) return Status::rejected_non_finite;
     const Vector<Scalar, M::size> z_pred = detail::measure_and_jacobian(model, this->x_, h);
