@@ -90,10 +90,11 @@ class TurnScaleEstimator {
     const Vector3<Scalar> a(ground_velocity(0) - wind_(0), ground_velocity(1) - wind_(1), ground_velocity(2));
     const Scalar n = a.norm();
     if (!(n > Scalar(1))) return Status::not_observable;
-    const Vector2<Scalar> u = a.template head<2>() / n;
     // The regressors (n, -k0 u_n, -k0 u_e) and the residual m - k0 n, fused with unit noise: the
     // filter's covariance is (A^T A)^-1 and the sum of its NIS the residual sum of squares.
-    const Eigen::Matrix<Scalar, 1, 3> h(n, -scale_ * u(0), -scale_ * u(1));
+    // -k0 u = -(k0 / n) a: one division.
+    const Scalar kn = scale_ / n;
+    const Eigen::Matrix<Scalar, 1, 3> h(n, -kn * a(0), -kn * a(1));
     const Scalar y = airspeed - scale_ * n - h.dot(window_.state());
     if (window_.fuse(y, h) != Status::ok) {
       count_ = Scalar(0);
