@@ -241,26 +241,25 @@ class FilterCore {
   Status fuse_scalar(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r, const Gate<Scalar>& gate) noexcept {
     StateVector b;
     Scalar s{0}, s_inv{0}, nis{0}, threshold{0};
-    const Status gs = scalar_innovation(y, h, r, gate, b, s, s_inv, nis, threshold);
-    if (gs != Status::ok) {
-      // An invalid gate is rejected before anything is recorded.
-      if (gs != Status::invalid_params) record_scalar(y, s, nis, threshold, gs);
-      return gs;
+    Status st = scalar_innovation(y, h, r, gate, b, s, s_inv, nis, threshold);
+    // An invalid gate is rejected before anything is recorded.
+    if (st == Status::invalid_params) return st;
+    if (st == Status::ok) {
+      const StateVector k = b * s_inv;
+      const StateVector x = x_ + k * y;
+      const StateVector sk = s * k;
+      StateMatrix p;
+      joseph_scalar_lower<0, 0>(p, k, b, sk);
+      bounds_.apply(p);
+      if (finite_result(x, p)) {
+        x_ = x;
+        p_ = p;
+      } else {
+        st = Status::numerically_singular;
+      }
     }
-    const StateVector k = b * s_inv;
-    const StateVector x = x_ + k * y;
-    const StateVector sk = s * k;
-    StateMatrix p;
-    joseph_scalar_lower<0, 0>(p, k, b, sk);
-    bounds_.apply(p);
-    if (!finite_result(x, p)) {
-      record_scalar(y, s, nis, threshold, Status::numerically_singular);
-      return Status::numerically_singular;
-    }
-    x_ = x;
-    p_ = p;
-    record_scalar(y, s, nis, threshold, Status::ok);
-    return Status::ok;
+    record_scalar(y, s, nis, threshold, st);  // one record for every verdict (smaller under -Os)
+    return st;
   }
 
   /// The verdict of fuse_scalar up to its gate, with nothing changed and nothing recorded:
