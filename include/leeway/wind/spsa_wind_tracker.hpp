@@ -352,9 +352,9 @@ class SpsaWindTracker {
     // Bounds: wind components +-max_wind, airspeed scale 0.7-1.3 (or airspeed 5-40 m/s),
     // heading bias +-15 deg. Only the box changes: the optimizer runs as if configured with
     // it (Spsa::set_bounds), without the full parameter check in the 10 Hz step.
-    Vector<Scalar, 4> lower, upper;
-    lower << -w, -w, mode_airspeed_ ? -Scalar(0.3) * v0 : Scalar(5) - v0, -Scalar(0.26) * v0;
-    upper << w, w, mode_airspeed_ ? Scalar(0.3) * v0 : Scalar(40) - v0, Scalar(0.26) * v0;
+    // Constructed, not comma-initialized: under -Os each comma is an out-of-line Eigen call.
+    const Vector<Scalar, 4> lower(-w, -w, mode_airspeed_ ? -Scalar(0.3) * v0 : Scalar(5) - v0, -Scalar(0.26) * v0);
+    const Vector<Scalar, 4> upper(w, w, mode_airspeed_ ? Scalar(0.3) * v0 : Scalar(40) - v0, Scalar(0.26) * v0);
     (void)optimizer_.set_bounds(lower, upper);  // finite, lower < upper: max_wind, v0 > 0
     Vector<Scalar, 4> z = to_z(x_);
     z = z.cwiseMax(lower).cwiseMin(upper);
