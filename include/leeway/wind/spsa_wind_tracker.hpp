@@ -435,7 +435,8 @@ class SpsaWindTracker {
     } else {
       published_ += dt / (e.publish_time_constant + dt) * (target - published_);
     }
-    forecast_ << published_, vertical_;
+    // Constructed: smaller than a comma initializer under -Os.
+    forecast_ = Vector3<Scalar>(published_(0), published_(1), vertical_);
     theta_ = fast_atan2(forecast_(1), forecast_(0));
     b_ = forecast_.template head<2>().norm();
     h_ = vertical_;
