@@ -280,9 +280,8 @@ class FilterCore {
 #else
   EIGEN_ALWAYS_INLINE
 #endif
-  Status scalar_innovation(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r,
-                                               const Gate<Scalar>& gate, StateVector& b, Scalar& s, Scalar& s_inv,
-                                               Scalar& nis, Scalar& threshold) const noexcept {
+  Status scalar_innovation(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r, const Gate<Scalar>& gate,
+                           StateVector& b, Scalar& s, Scalar& s_inv, Scalar& nis, Scalar& threshold) const noexcept {
     threshold = gate.checked_threshold(1);
     if (threshold != threshold) return Status::invalid_params;
     times_row<0>(b, h);
