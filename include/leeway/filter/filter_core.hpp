@@ -241,26 +241,25 @@ class FilterCore {
   Status fuse_scalar(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r, const Gate<Scalar>& gate) noexcept {
     StateVector b;
     Scalar s{0}, s_inv{0}, nis{0}, threshold{0};
-    const Status gs = scalar_innovation(y, h, r, gate, b, s, s_inv, nis, threshold);
-    if (gs != Status::ok) {
-      // An invalid gate is rejected before anything is recorded.
-      if (gs != Status::invalid_params) record_scalar(y, s, nis, threshold, gs);
-      return gs;
+    Status st = scalar_innovation(y, h, r, gate, b, s, s_inv, nis, threshold);
+    // An invalid gate is rejected before anything is recorded.
+    if (st == Status::invalid_params) return st;
+    if (st == Status::ok) {
+      const StateVector k = b * s_inv;
+      const StateVector x = x_ + k * y;
+      const StateVector sk = s * k;
+      StateMatrix p;
+      joseph_scalar_lower<0, 0>(p, k, b, sk);
+      bounds_.apply(p);
+      if (finite_result(x, p)) {
+        x_ = x;
+        p_ = p;
+      } else {
+        st = Status::numerically_singular;
+      }
     }
-    const StateVector k = b * s_inv;
-    const StateVector x = x_ + k * y;
-    const StateVector sk = s * k;
-    StateMatrix p;
-    joseph_scalar_lower<0, 0>(p, k, b, sk);
-    bounds_.apply(p);
-    if (!finite_result(x, p)) {
-      record_scalar(y, s, nis, threshold, Status::numerically_singular);
-      return Status::numerically_singular;
-    }
-    x_ = x;
-    p_ = p;
-    record_scalar(y, s, nis, threshold, Status::ok);
-    return Status::ok;
+    record_scalar(y, s, nis, threshold, st);  // one record for every verdict (smaller under -Os)
+    return st;
   }
 
   /// The verdict of fuse_scalar up to its gate, with nothing changed and nothing recorded:
@@ -274,10 +273,15 @@ class FilterCore {
   /// fuse_scalar up to its gate: b = P h^T, s = h b + r, 1 / s, NIS = y^2 / s and the gate's
   /// threshold. invalid_params for a gate that fails Gate::valid() (it would silently gate with
   /// a threshold nobody chose); numerically_singular for s not positive and finite (NIS NaN);
-  /// rejected_gated; ok.
-  EIGEN_ALWAYS_INLINE Status scalar_innovation(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r,
-                                               const Gate<Scalar>& gate, StateVector& b, Scalar& s, Scalar& s_inv,
-                                               Scalar& nis, Scalar& threshold) const noexcept {
+  /// rejected_gated; ok. Inlined when optimizing for speed; one shared copy for fuse_scalar and
+  /// test_scalar (a fault monitor's gate test) when optimizing for size (-Os).
+#if defined(__OPTIMIZE_SIZE__)
+  EIGEN_DONT_INLINE
+#else
+  EIGEN_ALWAYS_INLINE
+#endif
+  Status scalar_innovation(Scalar y, const Eigen::Matrix<Scalar, 1, Nx>& h, Scalar r, const Gate<Scalar>& gate,
+                           StateVector& b, Scalar& s, Scalar& s_inv, Scalar& nis, Scalar& threshold) const noexcept {
     threshold = gate.checked_threshold(1);
     if (threshold != threshold) return Status::invalid_params;
     times_row<0>(b, h);
