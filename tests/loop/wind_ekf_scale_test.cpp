@@ -60,7 +60,9 @@ TEST_CASE("WindEkf scale in closed loop: within 3 sigma of the true scale on eve
                     << ", end error " << tr.end_error << ", turns learned " << tr.learned);
       CHECK(tr.worst_sigmas < 3.0);
       CHECK(tr.reinits == 0);
-      CHECK(tr.learned >= 2);
+      // At least one turn learned: a turn-around that turns the heading by much less than
+      // 180 deg (in a crosswind, 180 deg less twice the crab angle) does not close a window.
+      CHECK(tr.learned >= 1);
       worst_sigmas = std::max(worst_sigmas, tr.worst_sigmas);
       worst_error = std::max(worst_error, tr.worst_error);
       worst_end = std::max(worst_end, std::abs(tr.end_error));
