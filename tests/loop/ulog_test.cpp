@@ -157,7 +157,8 @@ struct Bytes {
     return *this;
   }
   Bytes& le(std::uint64_t v, int n) {
-    for (int i = 0; i < n; ++i) u8(static_cast<unsigned>(v >> (8 * i)));
+    // Bytes beyond the eighth are zero (a shift by 64 or more is undefined).
+    for (int i = 0; i < n; ++i) u8(i < 8 ? static_cast<unsigned>(v >> (8 * i)) : 0u);
     return *this;
   }
   Bytes& f32(float f) {
