@@ -16,20 +16,22 @@
 // n = |a| with the vertical ground velocity, u = a / n horizontal): linearized,
 // m = (k0 + dk) |a - dw| ~ k0 n + dk n - k0 u . dw, so the least squares of r = m - k0 n on the
 // regressors (n, -k0 u_n, -k0 u_e) give (dk, dw_n, dw_e) and the residual variance s^2 (n - 3
-// degrees of freedom). The variance of dk is
-//     s^2 (A^T A)^-1_kk  +  s^2 3 T / (D V^2),
-// the first the white part, the second the window mean of an error correlated over T (a
-// Gauss-Markov error seen over a window of length D: its mean has f(x) = 2 (x - 1 + e^-x) / x^2
-// of the process variance, x = D / T, the readings scatter by the remaining 1 - f, and
-// f / (1 - f) <= 3 / x, within 1.4x of it for every x; the scatter s^2 stands for the process
-// variance the estimator cannot know). V^2 is the window's mean n^2.
+// degrees of freedom; computed as a recursive least squares through the filter core's scalar
+// update, whose NIS sum is the residual sum of squares). The variance of dk is
+//     s^2 (A^T A)^-1_kk  +  s^2 (1 + 6 T / D) / V^2,
+// the first the white part, the second the window mean of an error correlated over T seen over
+// a window of D seconds. For a Gauss-Markov error the mean of the window has f(x) =
+// 2 (x - 1 + e^-x) / x^2 of the process variance (x = D / T) and the readings scatter by less
+// than the remaining 1 - f once the fit has taken its share; simulating this regression alone
+// on such an error (arcs of 180-360 deg, D / T from 0.27 to 8) the factor the scatter s^2 needs
+// is covered by 1 + 6 T / D within 1.7x. V^2 is the window's mean n^2.
 //
 // Observability: the window closes with an estimate once the scale's variance factor
 // F = N V^2 (A^T A)^-1_kk (N readings) has fallen to `diversity`: F = 1 on a full circle, 5.3 on
 // a 180 deg arc, unbounded on a straight line. A window restarts (its readings discarded) when
 // it reaches `window_max` (the wind is assumed constant within it) or when, after
-// `straight_time`, the spread of its headings is still below `straight_spread` (circular
-// variance 1 - |mean u|^2: a straight leg, so that the next turn starts a fresh window).
+// `straight_time`, F is still above `straight_factor` (an arc under about 16 deg: a straight
+// leg, so that the next turn starts a fresh window).
 // Allocation-free, no libm beyond sqrt.
 #pragma once
 
